@@ -1,0 +1,59 @@
+// EstimatorRegistry: builds an Estimator from a YAML node by its `type:`, so that experiments
+// name estimators in a config file and ablations need no code change.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/core/sensor_rig.hpp"
+
+namespace trifuse {
+
+/// What a factory receives: the estimator's name and options (the node less `type` and `name`),
+/// where they came from (for error messages), and the rig it will run on.
+struct EstimatorSpec {
+  std::string type;
+  std::string name;
+  YAML::Node options;    ///< a mapping; read it with config::load so unknown keys are rejected
+  std::string source;    ///< file the node came from
+  std::string path;      ///< key path of the node in that file, e.g. "estimators[2]"
+  const SensorRig* rig = nullptr;
+};
+
+/// Maps type names to factories. Layers register their estimators explicitly
+/// (e.g. register_geometry_estimators(registry)); nothing relies on static initialisation.
+class EstimatorRegistry {
+ public:
+  using Factory = std::function<std::unique_ptr<Estimator>(const EstimatorSpec&)>;
+
+  /// The process-wide registry the CLI uses.
+  static EstimatorRegistry& global();
+
+  /// Registers `type`; throws ConfigError when the type is already registered.
+  void add(const std::string& type, const std::string& description, Factory factory);
+  bool contains(const std::string& type) const;
+  /// Registered type names, sorted.
+  std::vector<std::string> types() const;
+  std::string description(const std::string& type) const;
+
+  /// Builds the estimator the node describes: `{type: T, name: N (optional), ...options}`.
+  /// Throws ConfigError naming the file and key path when `type` is missing or unknown (the
+  /// message lists the known types) or when the factory rejects the options.
+  std::unique_ptr<Estimator> create(const YAML::Node& node, const SensorRig& rig, const std::string& source,
+                                    const std::string& path = "") const;
+
+ private:
+  struct Entry {
+    std::string description;
+    Factory factory;
+  };
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace trifuse

@@ -1,0 +1,24 @@
+// LabelledSource: a stream of observations with their ground truth, the training data that
+// Estimator::fit consumes. The data layer's readers implement it; estimators never see files.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+#include "trifuse/core/ground_truth.hpp"
+#include "trifuse/core/observation.hpp"
+
+namespace trifuse {
+
+/// Observations paired with the truth, visited one at a time (images are never all in memory).
+class LabelledSource {
+ public:
+  using Visitor = std::function<void(const Observation&, const GroundTruth&)>;
+  virtual ~LabelledSource() = default;
+  /// Number of observations for_each will visit.
+  virtual std::size_t size() const = 0;
+  /// Visits every observation in a fixed order.
+  virtual void for_each(const Visitor& visit) const = 0;
+};
+
+}  // namespace trifuse

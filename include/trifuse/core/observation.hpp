@@ -1,0 +1,47 @@
+// Observation: what the head delivered at one instant. Each part is present only when that
+// sensor delivered; an estimator must cope with any of them missing.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "trifuse/core/modality.hpp"
+
+namespace trifuse {
+
+/// A stereo pair, 8-bit BGR, taken at one instant.
+struct StereoImages {
+  cv::Mat left;
+  cv::Mat right;
+};
+
+/// The latest range of every ranger (rig order). NaN where the ranger heard no echo.
+struct RangeReadings {
+  Eigen::VectorXd range_m;  ///< one entry per ranger
+  Eigen::VectorXd age_s;    ///< time since that reading was taken (>= 0); NaN when there was none
+};
+
+/// A window of relative pressures (still-water baseline removed), oldest sample first.
+struct PressureWindow {
+  Eigen::MatrixXd p_rel_pa;  ///< ports x samples
+  double period_s = 0.5;     ///< time between consecutive columns
+  /// Time of the sample in column c is t_end_s - (cols - 1 - c) * period_s.
+  double t_end_s = 0.0;
+};
+
+/// One instant of sensing.
+struct Observation {
+  double t_s = 0.0;     ///< time since the start of the record
+  std::string source;   ///< where it came from (e.g. the dataset case id); informational
+  std::optional<StereoImages> stereo;
+  std::optional<RangeReadings> ranges;
+  std::optional<PressureWindow> pressure;
+
+  /// The modalities this observation carries.
+  Modalities available() const;
+};
+
+}  // namespace trifuse

@@ -1,0 +1,7 @@
+file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(trifuse_cli ${cli_sources})
+set_target_properties(trifuse_cli PROPERTIES OUTPUT_NAME trifuse RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+target_link_libraries(trifuse_cli PRIVATE trifuse::core trifuse::data trifuse::sim trifuse::eval
+                      CLI11::CLI11 spdlog::spdlog)
+target_compile_options(trifuse_cli PRIVATE -Wall -Wextra)
+install(TARGETS trifuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+trifuse_add_test_suite(core DEPS trifuse::core)
+trifuse_add_test_suite(data DEPS trifuse::data trifuse::core opencv_imgcodecs)
+trifuse_add_test_suite(sim DEPS trifuse::sim trifuse::data trifuse::core opencv_imgproc opencv_imgcodecs)
+
+# Installs the project into a temporary prefix and builds examples/consumer against it.
+add_test(NAME install.consumer_builds_against_installed_package
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -DTRIFUSE_WITH_TORCH=${TRIFUSE_WITH_TORCH}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+set_tests_properties(install.consumer_builds_against_installed_package PROPERTIES LABELS install TIMEOUT 900)
