@@ -3,7 +3,7 @@
 
 namespace trifuse::build_info {
 inline constexpr const char* kVersion = "0.1.0";
-inline constexpr const char* kGitRevision = "unknown";
+inline constexpr const char* kGitRevision = "ed2c4be";
 inline constexpr bool kWithTorch = true;
 inline constexpr bool kWithGeometry = true;
 inline constexpr const char* kCompiler = "GNU 12.2.0";
