@@ -29,9 +29,10 @@ function(trifuse_add_layer layer)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# trifuse_add_test_suite(<layer> [DEPS ...]): tests/<layer>/*.cpp into one GoogleTest program.
+# trifuse_add_test_suite(<layer> [NEEDS_CLI] [DEPS ...]): tests/<layer>/*.cpp into one GoogleTest
+# program. NEEDS_CLI builds the trifuse command first and passes its path as TRIFUSE_CLI_PATH.
 function(trifuse_add_test_suite layer)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NEEDS_CLI" "" "DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/${layer}/*.cpp")
   if(NOT sources)
     return()
@@ -40,10 +41,11 @@ function(trifuse_add_test_suite layer)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
-  target_compile_definitions(${target} PRIVATE
-    TRIFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    TRIFUSE_CLI_PATH="$<TARGET_FILE:trifuse_cli>")
-  add_dependencies(${target} trifuse_cli)
+  target_compile_definitions(${target} PRIVATE TRIFUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(ARG_NEEDS_CLI)
+    target_compile_definitions(${target} PRIVATE TRIFUSE_CLI_PATH="$<TARGET_FILE:trifuse_cli>")
+    add_dependencies(${target} trifuse_cli)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
                        WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
                        PROPERTIES LABELS ${layer})

@@ -1,0 +1,164 @@
+// The Estimator base class's contract and the registry.
+#include <gtest/gtest.h>
+
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/estimator_registry.hpp"
+
+namespace trifuse {
+namespace {
+
+// A small real estimator for the contract: the centroid of the rangers' echo points.
+struct RangeCentroidOptions {
+  double scale = 1.0;
+  template <class V>
+  void fields(V& v) {
+    v("scale", scale);
+  }
+  std::vector<Problem> validate() const {
+    Problems p;
+    p.require(scale > 0, "scale", "must be > 0");
+    return p.take();
+  }
+};
+
+class RangeCentroid : public Estimator {
+ public:
+  RangeCentroid(std::string name, RangeCentroidOptions o, const SensorRig& rig) : name_(std::move(name)), o_(o), rig_(rig) {}
+  std::string name() const override { return name_; }
+  Modalities required() const override { return Modality::kAcoustic; }
+
+ protected:
+  Estimate estimate_impl(const Observation& obs) override {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int n = 0;
+    const Eigen::Isometry3d T = rig_.T_world_head_iso();
+    for (int i = 0; i < obs.ranges->range_m.size(); ++i) {
+      const double r = obs.ranges->range_m[i];
+      if (!std::isfinite(r)) continue;
+      const auto& g = rig_.rangers[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d p = T * (g.position_head_m + o_.scale * r * g.axis_head());
+      sum += p.head<2>();
+      ++n;
+    }
+    if (n == 0) return Estimate::invalid("no ranger heard an echo");
+    Estimate e;
+    e.valid = true;
+    e.position_world_m = sum / n;
+    return e;
+  }
+
+ private:
+  std::string name_;
+  RangeCentroidOptions o_;
+  const SensorRig& rig_;
+};
+
+class Throwing : public Estimator {
+ public:
+  std::string name() const override { return "throwing"; }
+  Modalities required() const override { return Modalities(); }
+
+ protected:
+  Estimate estimate_impl(const Observation&) override { throw std::runtime_error("boom"); }
+};
+
+EstimatorRegistry make_registry() {
+  EstimatorRegistry reg;
+  reg.add("range_centroid", "centroid of echo points", [](const EstimatorSpec& s) {
+    auto o = config::load<RangeCentroidOptions>(s.options, s.source, s.path);
+    return std::make_unique<RangeCentroid>(s.name, o, *s.rig);
+  });
+  return reg;
+}
+
+Observation with_ranges(std::initializer_list<double> r) {
+  Observation obs;
+  obs.ranges = RangeReadings{};
+  obs.ranges->range_m = Eigen::VectorXd(static_cast<Eigen::Index>(r.size()));
+  int i = 0;
+  for (double v : r) obs.ranges->range_m[i++] = v;
+  obs.ranges->age_s = Eigen::VectorXd::Zero(obs.ranges->range_m.size());
+  return obs;
+}
+
+TEST(Estimator, MissingModalityGivesAnInvalidEstimateWithTheReason) {
+  const SensorRig rig = SensorRig::paper_default();
+  RangeCentroid est("rc", {}, rig);
+  const Estimate e = est.estimate(Observation{});
+  EXPECT_FALSE(e.valid);
+  EXPECT_EQ(e.invalid_reason, "missing modality: acoustic");
+  EXPECT_GE(e.timings.total_ms, 0.0);
+}
+
+TEST(Estimator, ThrowingImplementationBecomesInvalidNotACrash) {
+  Throwing t;
+  const Estimate e = t.estimate(Observation{});
+  EXPECT_FALSE(e.valid);
+  EXPECT_NE(e.invalid_reason.find("boom"), std::string::npos);
+}
+
+TEST(Estimator, EstimatesFromData) {
+  const SensorRig rig = SensorRig::paper_default();
+  RangeCentroid est("rc", {}, rig);
+  const Estimate e = est.estimate(with_ranges({NAN, 1.0, 1.0, NAN}));
+  ASSERT_TRUE(e.valid);
+  EXPECT_NEAR(e.position_world_m.x(), 1.0, 1e-9);  // the two inner beams are symmetric
+  EXPECT_GT(e.position_world_m.y(), 1.45);
+  const Estimate none = est.estimate(with_ranges({NAN, NAN, NAN, NAN}));
+  EXPECT_FALSE(none.valid);
+  EXPECT_EQ(none.invalid_reason, "no ranger heard an echo");
+}
+
+TEST(EstimatorRegistry, BuildsByTypeWithNameAndOptions) {
+  const auto reg = make_registry();
+  const SensorRig rig = SensorRig::paper_default();
+  auto est = reg.create(config::load_string("type: range_centroid\nname: mine\nscale: 2\n", "exp.yaml"), rig, "exp.yaml",
+                        "estimators[0]");
+  EXPECT_EQ(est->name(), "mine");
+  EXPECT_EQ(est->required(), Modalities(Modality::kAcoustic));
+  EXPECT_EQ(reg.types(), std::vector<std::string>{"range_centroid"});
+}
+
+TEST(EstimatorRegistry, UnknownTypeAndBadOptionsNameTheKey) {
+  const auto reg = make_registry();
+  const SensorRig rig = SensorRig::paper_default();
+  try {
+    reg.create(config::load_string("type: kalman\n", "exp.yaml"), rig, "exp.yaml", "estimators[1]");
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("exp.yaml:1:7: estimators[1].type: unknown estimator type 'kalman' (known: range_centroid)"),
+              std::string::npos)
+        << w;
+  }
+  try {
+    reg.create(config::load_string("type: range_centroid\nscael: 2\n", "exp.yaml"), rig, "exp.yaml", "estimators[0]");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("estimators[0].scael: unknown key"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(reg.create(config::load_string("name: x\n", "exp.yaml"), rig, "exp.yaml"), ConfigError);
+  EstimatorRegistry dup = make_registry();
+  EXPECT_THROW(dup.add("range_centroid", "", nullptr), ConfigError);
+}
+
+TEST(Modalities, SetOperations) {
+  const Modalities m = Modality::kCamera | Modality::kPressure;
+  EXPECT_TRUE(m.contains(Modality::kCamera));
+  EXPECT_FALSE(m.contains(Modality::kAcoustic));
+  EXPECT_TRUE(Modalities::all().contains_all(m));
+  EXPECT_FALSE(m.contains_all(Modalities::all()));
+  EXPECT_EQ(m.to_string(), "camera+pressure");
+  EXPECT_EQ(Modalities().to_string(), "none");
+}
+
+TEST(Direction, PaperCodesAndThresholds) {
+  EXPECT_EQ(classify_direction(0.25), Direction::kLeft);
+  EXPECT_EQ(classify_direction(0.2500001), Direction::kStraight);
+  EXPECT_EQ(classify_direction(0.75), Direction::kRight);
+  EXPECT_EQ(direction_scalar(*parse_direction("R")), 1.0);
+  EXPECT_FALSE(parse_direction("X").has_value());
+}
+
+}  // namespace
+}  // namespace trifuse
