@@ -1,0 +1,35 @@
+# Installs trifuse from BUILD_DIR into a temporary prefix, then configures, builds and runs
+# examples/consumer against that prefix with find_package(trifuse CONFIG).
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/prefix")
+
+function(run step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${step} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+foreach(f lib/cmake/trifuse/trifuseConfig.cmake lib/cmake/trifuse/trifuseConfigVersion.cmake
+          lib/cmake/trifuse/trifuseTargets.cmake include/trifuse/core/sensor_rig.hpp
+          include/trifuse/core/build_info.hpp bin/trifuse share/trifuse/configs/rigs/paper.yaml)
+  if(NOT EXISTS "${prefix}/${f}")
+    message(FATAL_ERROR "installed tree lacks ${f}")
+  endif()
+endforeach()
+run("configure consumer" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${WORK_DIR}/consumer"
+    -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}"
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+file(READ "${WORK_DIR}/consumer/CMakeCache.txt" cache)
+string(FIND "${cache}" "trifuse_DIR:PATH=${prefix}/lib/cmake/trifuse" found)
+if(found EQUAL -1)
+  message(FATAL_ERROR "consumer did not find trifuse in the temporary prefix")
+endif()
+run("build consumer" ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer")
+run("run consumer" "${WORK_DIR}/consumer/consumer" "${prefix}/share/trifuse/configs/rigs/paper.yaml")
+message(STATUS "${last_output}")
+if(NOT last_output MATCHES "4 rangers, 9 ports; ranger a1 hits the leader")
+  message(FATAL_ERROR "unexpected consumer output: ${last_output}")
+endif()
