@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "trifuse/core/direction.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/core/problem.hpp"
 
@@ -342,5 +343,13 @@ T load(const YAML::Node& node, const std::string& source, const std::string& pat
   load_into(value, node, source, path);
   return value;
 }
+
+/// Directions read and write as the paper's codes L, S, R.
+template <>
+struct EnumNames<Direction> {
+  static std::vector<std::pair<Direction, const char*>> items() {
+    return {{Direction::kLeft, "L"}, {Direction::kStraight, "S"}, {Direction::kRight, "R"}};
+  }
+};
 
 }  // namespace trifuse::config
