@@ -1,0 +1,56 @@
+#include "trifuse/data/dataset_source.hpp"
+
+#include <numeric>
+
+#include "trifuse/core/error.hpp"
+
+namespace trifuse::data {
+
+namespace {
+void check_options(const ObservationOptions& options) {
+  const auto problems = options.validate();
+  if (problems.empty()) return;
+  std::vector<std::string> lines;
+  for (const auto& p : problems) lines.push_back("observation options: " + p.to_string());
+  throw ConfigError(lines);
+}
+}  // namespace
+
+DatasetSource::DatasetSource(DatasetReader reader, ObservationOptions options)
+    : DatasetSource(reader, reader.case_ids(), {}, options) {}
+
+DatasetSource::DatasetSource(DatasetReader reader, std::vector<std::string> case_ids,
+                             std::vector<std::vector<std::size_t>> frames, ObservationOptions options)
+    : reader_(std::move(reader)), case_ids_(std::move(case_ids)), options_(options) {
+  check_options(options_);
+  if (!frames.empty() && frames.size() != case_ids_.size())
+    throw DataError(reader_.dir() + ": " + std::to_string(frames.size()) + " frame lists for " +
+                    std::to_string(case_ids_.size()) + " cases");
+  frames_.resize(case_ids_.size());
+  for (std::size_t i = 0; i < case_ids_.size(); ++i) {
+    const CaseReader c = reader_.open_case(case_ids_[i]);
+    if (frames.empty() || frames[i].empty()) {
+      frames_[i].resize(c.frame_count());
+      std::iota(frames_[i].begin(), frames_[i].end(), std::size_t{0});
+    } else {
+      for (const std::size_t f : frames[i])
+        if (f >= c.frame_count())
+          throw DataError(c.dir() + ": frame " + std::to_string(f) + " out of range (" +
+                          std::to_string(c.frame_count()) + " frames)");
+      frames_[i] = frames[i];
+    }
+    size_ += frames_[i].size();
+  }
+}
+
+void DatasetSource::for_each(const Visitor& visit) const {
+  for (std::size_t i = 0; i < case_ids_.size(); ++i) {
+    const CaseReader c = reader_.open_case(case_ids_[i]);
+    for (const std::size_t f : frames_[i]) {
+      const Observation obs = c.observation(f, options_);
+      visit(obs, c.truth_at(obs.t_s));
+    }
+  }
+}
+
+}  // namespace trifuse::data
