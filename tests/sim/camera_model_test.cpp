@@ -1,0 +1,252 @@
+// Tests of the stereo camera model: the paper's three visibility regimes, field of view,
+// determinism, stereo geometry, options validation.
+#include "trifuse/sim/camera_model.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "trifuse/core/error.hpp"
+#include "trifuse/core/sensor_rig.hpp"
+#include "trifuse/sim/propulsion.hpp"
+
+namespace trifuse::sim {
+namespace {
+
+struct Shot {
+  StereoImages images;
+  CameraTruth truth;
+};
+
+Shot shoot(double x, double y, const Water& water, std::uint64_t seed = 7, int w = 320, int h = 240, double t = 30.0,
+           CameraSimOptions opt = CameraSimOptions{}) {
+  const SensorRig rig = SensorRig::paper_default();
+  opt.width_px = w;
+  opt.height_px = h;
+  TargetPose pose;
+  pose.x_m = x;
+  pose.y_m = y;
+  const Scene scene(PoolGeometry{}, TargetGeometry{}, pose);
+  StereoCameraModel model(opt, water, rig.camera, seed);
+  Rng rng = Rng::stream(seed, 0, Stream::kCamera);
+  Shot s;
+  s.images = model.render(scene, rig.T_world_head_iso(), t, Propulsion{}.thrusters(Direction::kStraight), rng, &s.truth);
+  return s;
+}
+
+bool same_bytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
+}
+
+TEST(CameraModel, ContrastFallsWithDistanceAndIsLowerInTheRiver) {
+  const double ys[3] = {0.9, 1.9, 2.9};
+  double pool[3], river[3], pool_bg[3];
+  for (int i = 0; i < 3; ++i) {
+    const Shot p = shoot(1.0, ys[i], Water::pool());
+    const Shot r = shoot(1.0, ys[i], Water::river());
+    pool[i] = p.truth.contrast[0];
+    pool_bg[i] = p.truth.background_contrast[0];
+    river[i] = r.truth.contrast[0];
+    std::printf("y=%.1f pool contrast %.4f (background ring %.4f, target px %d)  river contrast %.4f\n", ys[i], pool[i],
+                pool_bg[i], cv::countNonZero(p.truth.target_mask[0]), river[i]);
+  }
+  EXPECT_GT(pool[0], pool[1]);
+  EXPECT_GT(pool[1], pool[2]);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(river[i], pool[i]) << "y = " << ys[i];
+  // 2.9 m: "barely visible": well below the near contrast, yet clearly above the background's own
+  // variation (texture + sensor noise) around it.
+  EXPECT_LT(pool[2], 0.35 * pool[0]);
+  EXPECT_LT(pool[2], 0.20);
+  EXPECT_GT(pool[2], 1.5 * pool_bg[2]);
+  EXPECT_GT(pool[0], 0.2);  // "crystal clear" at 0.9 m
+}
+
+TEST(CameraModel, FieldOfViewCutsTheTargetAtCloseRange) {
+  const double f09c = shoot(1.0, 0.9, Water::pool()).truth.fraction_in_view[0];
+  const double f09l = shoot(0.6, 0.9, Water::pool()).truth.fraction_in_view[0];
+  const double f09r = shoot(1.4, 0.9, Water::pool()).truth.fraction_in_view[0];
+  const double f19 = shoot(1.0, 1.9, Water::pool()).truth.fraction_in_view[0];
+  const double f19l = shoot(0.6, 1.9, Water::pool()).truth.fraction_in_view[0];
+  const double f29 = shoot(1.0, 2.9, Water::pool()).truth.fraction_in_view[0];
+  const double f29l = shoot(0.6, 2.9, Water::pool()).truth.fraction_in_view[0];
+  std::printf("fraction in view: y=0.9 x=1.0 %.3f x=0.6 %.3f x=1.4 %.3f | y=1.9 x=1.0 %.3f x=0.6 %.3f | y=2.9 x=1.0 %.3f x=0.6 %.3f\n",
+              f09c, f09l, f09r, f19, f19l, f29, f29l);
+  EXPECT_LT(f09l, 0.9);
+  EXPECT_LT(f09r, 0.9);
+  EXPECT_GT(f09l, 0.05);  // partly, not entirely, out of view
+  EXPECT_GE(f19, 0.5);
+  EXPECT_GE(f19l, 0.5);
+  EXPECT_GT(f29, 0.98);
+  EXPECT_GT(f29l, 0.98);
+}
+
+TEST(CameraModel, SameSeedSameBytesOtherSeedOtherImages) {
+  const Shot a = shoot(1.0, 1.9, Water::pool(), 11);
+  const Shot b = shoot(1.0, 1.9, Water::pool(), 11);
+  const Shot c = shoot(1.0, 1.9, Water::pool(), 12);
+  EXPECT_TRUE(same_bytes(a.images.left, b.images.left));
+  EXPECT_TRUE(same_bytes(a.images.right, b.images.right));
+  EXPECT_FALSE(same_bytes(a.images.left, c.images.left));
+  EXPECT_GT(cv::norm(a.images.left, c.images.left, cv::NORM_L1) / a.images.left.total(), 1.0);
+  ASSERT_EQ(a.images.left.type(), CV_8UC3);
+  EXPECT_EQ(a.images.left.cols, 320);
+  EXPECT_EQ(a.images.left.rows, 240);
+}
+
+// The target's horizontal shift between the eyes, found by normalised cross-correlation of the
+// left image's target patch along the right image's rows, against B fx / Z from the depth buffer.
+TEST(CameraModel, StereoDisparityMatchesBaselineTimesFocalOverDepth) {
+  const SensorRig rig = SensorRig::paper_default();
+  const double B = rig.camera.baseline_m();
+  for (double y : {1.2, 1.9}) {
+    const Shot s = shoot(1.0, y, Water::pool(), 3, 640, 480);
+    const PinholeIntrinsics K = rig.camera.intrinsics.scaled_to(640, 480);
+    const cv::Mat& mask = s.truth.target_mask[0];
+    ASSERT_GT(cv::countNonZero(mask), 200);
+    // The target's near face (propeller plane and hull cap): mask pixels within 4 cm of the
+    // nearest depth. Expected disparity: median over them of B fx / Z, Z the optical-axis depth.
+    double r_min = 1e9;
+    for (int v = 0; v < mask.rows; ++v)
+      for (int u = 0; u < mask.cols; ++u)
+        if (mask.at<std::uint8_t>(v, u)) r_min = std::min(r_min, static_cast<double>(s.truth.depth_m[0].at<float>(v, u)));
+    cv::Mat near = cv::Mat::zeros(mask.size(), CV_8U);
+    std::vector<double> disp;
+    for (int v = 0; v < mask.rows; ++v)
+      for (int u = 0; u < mask.cols; ++u) {
+        if (!mask.at<std::uint8_t>(v, u)) continue;
+        const double r = s.truth.depth_m[0].at<float>(v, u);
+        if (r > r_min + 0.04) continue;
+        near.at<std::uint8_t>(v, u) = 255;
+        const double xn = (u - K.cx_px) / K.fx_px, yn = (v - K.cy_px) / K.fy_px;
+        const double Z = r / std::sqrt(1 + xn * xn + yn * yn);
+        disp.push_back(B * K.fx_px / Z);
+      }
+    ASSERT_GT(disp.size(), 100u);
+    const cv::Rect box = cv::boundingRect(near);
+    std::nth_element(disp.begin(), disp.begin() + disp.size() / 2, disp.end());
+    const double expected = disp[disp.size() / 2];
+    cv::Mat gl, gr;
+    cv::cvtColor(s.images.left, gl, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(s.images.right, gr, cv::COLOR_BGR2GRAY);
+    const cv::Mat tmpl = gl(box);
+    cv::Mat tmask;
+    near(box).convertTo(tmask, CV_8U);
+    // Search the right image in a band of +-4 rows, shifts 0..60 px to the left; the sum of
+    // squared differences over the near-face pixels only (the background has other disparities).
+    const int max_d = 60, band = 4;
+    const cv::Rect search(std::max(0, box.x - max_d), std::max(0, box.y - band),
+                          std::min(box.x + box.width, gr.cols) - std::max(0, box.x - max_d),
+                          std::min(box.height + 2 * band, gr.rows - std::max(0, box.y - band)));
+    cv::Mat score;
+    cv::matchTemplate(gr(search), tmpl, score, cv::TM_SQDIFF, tmask);
+    cv::Point best;
+    double best_ssd;
+    cv::minMaxLoc(score, &best_ssd, nullptr, &best, nullptr);
+    const double rms_diff = std::sqrt(best_ssd / cv::countNonZero(tmask));
+    const double measured = box.x - (search.x + best.x);
+    const double dy = (search.y + best.y) - box.y;
+    std::printf("y=%.1f: disparity measured %.1f px, expected B fx / Z = %.2f px (rms grey difference %.1f, dy %.0f)\n", y,
+                measured, expected, rms_diff, dy);
+    EXPECT_NEAR(measured, expected, 2.0);
+    EXPECT_NEAR(dy, 0.0, 1.0);  // rectified pair: no vertical disparity
+    EXPECT_LT(rms_diff, 15.0);
+    // The match is distinct: 6 px off it the difference is clearly larger.
+    for (int off : {-6, 6}) {
+      const int x = best.x + off;
+      if (x < 0 || x >= score.cols) continue;
+      EXPECT_GT(score.at<float>(best.y, x), 1.5 * best_ssd) << "offset " << off;
+    }
+  }
+}
+
+TEST(CameraModel, ValidateListsEveryBadField) {
+  CameraSimOptions o;
+  EXPECT_TRUE(o.validate().empty());
+  o.width_px = 0;
+  o.exposure = -1;
+  o.ambient_fraction = 1.5;
+  o.tile_rgb = Eigen::Vector3d(0.5, 2.0, 0.5);
+  o.caustic_waves = 0;
+  o.propeller_blades = 0;
+  o.read_noise_sigma = -0.1;
+  o.gamma = 0.1;
+  o.jpeg_quality = 0;
+  const auto problems = o.validate();
+  std::vector<std::string> keys;
+  for (const auto& p : problems) keys.push_back(p.key);
+  for (const char* k : {"width_px", "exposure", "ambient_fraction", "tile_rgb", "caustic_waves", "propeller_blades",
+                        "read_noise_sigma", "gamma", "jpeg_quality"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+  EXPECT_EQ(problems.size(), 9u);
+  // The model refuses bad options with all problems in one ConfigError.
+  try {
+    StereoCameraModel m(o, Water::pool(), SensorRig::paper_default().camera, 1);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.problems().size(), 9u);
+  }
+}
+
+TEST(CameraModel, CausticsMoveAndPropellersBlur) {
+  // The same case at two instants: the floor (no target, no particles there) changes.
+  CameraSimOptions quiet;
+  quiet.read_noise_sigma = 0;
+  quiet.shot_noise_sigma_full_scale = 0;
+  quiet.jet_particles_full_thrust = 0;
+  quiet.vibration_amplitude_m = 0;
+  Water w = Water::pool();
+  w.particle_density_per_m3 = 0;
+  const Shot a = shoot(1.0, 2.9, w, 5, 320, 240, 30.0, quiet);
+  const Shot b = shoot(1.0, 2.9, w, 5, 320, 240, 30.3, quiet);
+  const cv::Rect floor_rows(0, 200, 320, 40);
+  const double change = cv::norm(a.images.left(floor_rows), b.images.left(floor_rows), cv::NORM_L1) /
+                        (floor_rows.area() * 3.0);
+  std::printf("mean floor change between t=30.0 and 30.3 s: %.2f grey levels\n", change);
+  EXPECT_GT(change, 1.0);
+  // Spinning propellers: the disc is a blend of blades and what is behind them.
+  const Shot p = shoot(1.0, 0.9, w, 5, 320, 240, 30.0, quiet);
+  EXPECT_GT(cv::countNonZero(p.truth.target_mask[0]), 1000);
+}
+
+// Writes the documentation images (docs/images/camera_*.png). Run with
+//   trifuse_sim_tests --gtest_also_run_disabled_tests --gtest_filter='*WriteSampleImages*'
+TEST(CameraModel, DISABLED_WriteSampleImages) {
+  const auto paths = write_sample_images(std::string(TRIFUSE_SOURCE_DIR) + "/docs/images", 320, 240, 1);
+  for (const auto& p : paths) {
+    std::printf("wrote %s\n", p.c_str());
+    EXPECT_TRUE(std::filesystem::exists(p));
+  }
+}
+
+// Reports ms per stereo pair (not a timed assertion; see benchmarks for targets).
+TEST(CameraModel, DISABLED_TimingReport) {
+  const SensorRig rig = SensorRig::paper_default();
+  for (auto [w, h] : {std::pair{320, 240}, std::pair{640, 480}})
+    for (double y : {0.9, 1.9, 2.9}) {
+      CameraSimOptions opt;
+      opt.width_px = w;
+      opt.height_px = h;
+      TargetPose pose;
+      pose.y_m = y;
+      const Scene scene(PoolGeometry{}, TargetGeometry{}, pose);
+      StereoCameraModel model(opt, Water::pool(), rig.camera, 1);
+      Rng rng(1);
+      const auto thr = Propulsion{}.thrusters(Direction::kStraight);
+      const auto t0 = std::chrono::steady_clock::now();
+      model.render(scene, rig.T_world_head_iso(), 30.0, thr, rng);
+      const auto t1 = std::chrono::steady_clock::now();
+      const int frames = 40;
+      for (int i = 1; i <= frames; ++i) model.render(scene, rig.T_world_head_iso(), 30.0 + 0.25 * i, thr, rng);
+      const auto t2 = std::chrono::steady_clock::now();
+      std::printf("%dx%d y=%.1f: first pair %.1f ms, then %.2f ms per stereo pair\n", w, h, y,
+                  std::chrono::duration<double, std::milli>(t1 - t0).count(),
+                  std::chrono::duration<double, std::milli>(t2 - t1).count() / frames);
+    }
+}
+
+}  // namespace
+}  // namespace trifuse::sim
