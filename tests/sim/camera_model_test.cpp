@@ -207,9 +207,75 @@ TEST(CameraModel, CausticsMoveAndPropellersBlur) {
                         (floor_rows.area() * 3.0);
   std::printf("mean floor change between t=30.0 and 30.3 s: %.2f grey levels\n", change);
   EXPECT_GT(change, 1.0);
-  // Spinning propellers: the disc is a blend of blades and what is behind them.
-  const Shot p = shoot(1.0, 0.9, w, 5, 320, 240, 30.0, quiet);
-  EXPECT_GT(cv::countNonZero(p.truth.target_mask[0]), 1000);
+  // Spinning propellers: one revolution per exposure smears the blades into a uniform disc; a
+  // propeller at rest shows sharp blades (high spread of grey levels over the disc).
+  const SensorRig rig = SensorRig::paper_default();
+  TargetPose pose;
+  pose.y_m = 1.2;
+  const Scene scene(PoolGeometry{}, TargetGeometry{}, pose);
+  quiet.width_px = 1280;
+  quiet.height_px = 960;
+  const auto disc_spread = [&](double spin_hz) {
+    StereoCameraModel model(quiet, w, rig.camera, 5);
+    Rng rng(5);
+    std::array<ThrusterState, 2> thr{{{2.9, spin_hz}, {2.9, -spin_hz}}};
+    const StereoImages im = model.render(scene, rig.T_world_head_iso(), 30.0, thr, rng);
+    const Eigen::Isometry3d T = (rig.T_world_head_iso() * rig.camera.T_head_left_optical()).inverse();
+    const Eigen::Vector3d X = T * scene.propeller_center(0);
+    const PinholeIntrinsics K = model.intrinsics();
+    const cv::Point c(static_cast<int>(K.fx_px * X.x() / X.z() + K.cx_px), static_cast<int>(K.fy_px * X.y() / X.z() + K.cy_px));
+    // The blades show against the pool only outside the motor housing (radius 19 of 22.5 mm).
+    const double r_px = 0.5 * scene.target().propeller_diameter_m * K.fx_px / X.z();
+    cv::Mat ring = cv::Mat::zeros(im.left.size(), CV_8U);
+    cv::circle(ring, c, static_cast<int>(0.97 * r_px), cv::Scalar(255), -1);
+    cv::circle(ring, c, static_cast<int>(std::ceil(scene.target().thruster_radius_m * K.fx_px / X.z())) + 1, cv::Scalar(0), -1);
+    cv::Mat grey;
+    cv::cvtColor(im.left, grey, cv::COLOR_BGR2GRAY);
+    cv::Scalar mean, sd;
+    cv::meanStdDev(grey, mean, sd, ring);
+    return sd[0];
+  };
+  const double still = disc_spread(0.0), spinning = disc_spread(60.0);
+  std::printf("propeller disc grey sd: at rest %.2f, spinning 60 Hz %.2f\n", still, spinning);
+  EXPECT_GT(still, 1.5 * spinning);  // what remains when spinning is the pool behind the blades
+  EXPECT_GT(still, 5.0);
+}
+
+// A small head motion (river heave) shifts the cached target layer instead of re-casting it; the
+// shifted target must land where a fresh ray cast from the moved head puts it.
+TEST(CameraModel, SmallHeadMotionShiftMatchesAFreshRayCast) {
+  const SensorRig rig = SensorRig::paper_default();
+  CameraSimOptions opt;
+  opt.width_px = 640;
+  opt.height_px = 480;
+  opt.vibration_amplitude_m = 0;
+  TargetPose pose;
+  pose.y_m = 1.9;
+  const Scene scene(PoolGeometry{}, TargetGeometry{}, pose);
+  const auto thr = Propulsion{}.thrusters(Direction::kStraight);
+  Eigen::Isometry3d moved = rig.T_world_head_iso();
+  moved.translation() += Eigen::Vector3d(0.004, 0.0, 0.01);
+  const auto centroid = [](const cv::Mat& m) {
+    const cv::Moments mo = cv::moments(m, true);
+    return cv::Point2d(mo.m10 / mo.m00, mo.m01 / mo.m00);
+  };
+  StereoCameraModel cached(opt, Water::pool(), rig.camera, 1);
+  Rng rng(1);
+  CameraTruth t0, t1, fresh;
+  cached.render(scene, rig.T_world_head_iso(), 30.0, thr, rng, &t0);
+  cached.render(scene, moved, 30.25, thr, rng, &t1);
+  EXPECT_TRUE(t0.target_recast);
+  EXPECT_FALSE(t1.target_recast);
+  StereoCameraModel other(opt, Water::pool(), rig.camera, 1);
+  Rng rng2(1);
+  other.render(scene, moved, 30.25, thr, rng2, &fresh);
+  EXPECT_TRUE(fresh.target_recast);
+  const cv::Point2d c0 = centroid(t0.target_mask[0]), c1 = centroid(t1.target_mask[0]), cf = centroid(fresh.target_mask[0]);
+  std::printf("target centroid: before (%.2f, %.2f), shifted (%.2f, %.2f), fresh cast (%.2f, %.2f)\n", c0.x, c0.y, c1.x,
+              c1.y, cf.x, cf.y);
+  EXPECT_GT(c1.y - c0.y, 2.0);  // the head rose 1 cm: the target moves down by about fy 0.01 / Z
+  EXPECT_NEAR(c1.x, cf.x, 0.5);
+  EXPECT_NEAR(c1.y, cf.y, 0.5);
 }
 
 // Writes the documentation images (docs/images/camera_*.png). Run with
