@@ -1,0 +1,104 @@
+#include "trifuse/sim/sim_config.hpp"
+
+#include "trifuse/core/config.hpp"
+
+namespace trifuse::sim {
+
+std::vector<Problem> Timeline::validate() const {
+  Problems p;
+  p.require(still_water_s > 0, "still_water_s", "must be > 0 (the baseline needs still water)");
+  p.require(camera_start_after_run_s >= 0, "camera_start_after_run_s", "must be >= 0");
+  p.require(frames_per_case > 0, "frames_per_case", "must be > 0");
+  p.require(tail_s >= 0, "tail_s", "must be >= 0");
+  return p.take();
+}
+
+std::vector<Problem> TrajectoryOptions::validate() const {
+  Problems p;
+  p.require(speed_mps >= 0 && speed_mps < 1, "speed_mps", "must be in [0, 1)");
+  p.require(turn_rate_deg_s >= 0, "turn_rate_deg_s", "must be >= 0");
+  p.require(wander_period_s > 0, "wander_period_s", "must be > 0");
+  return p.take();
+}
+
+std::vector<Problem> VibrationOptions::validate() const {
+  Problems p;
+  p.require(amplitude_m >= 0 && amplitude_m < 0.05, "amplitude_m", "must be in [0, 0.05)");
+  p.require(frequency_hz > 0, "frequency_hz", "must be > 0");
+  return p.take();
+}
+
+std::vector<Problem> OutputOptions::validate() const {
+  Problems p;
+  p.require(image_format == "jpeg" || image_format == "png", "image_format", "must be jpeg or png");
+  p.require(jpeg_quality >= 1 && jpeg_quality <= 100, "jpeg_quality", "must be in [1, 100]");
+  return p.take();
+}
+
+std::vector<Problem> SimConfig::validate() const {
+  Problems p;
+  p.require(threads >= 0, "threads", "must be >= 0");
+  p.nested("rig", rig.validate());
+  p.nested("pool", pool.validate());
+  p.nested("target", target.validate());
+  p.nested("propulsion", propulsion.validate());
+  p.nested("water", water.validate());
+  p.nested("timeline", timeline.validate());
+  p.nested("cases", cases.validate());
+  p.nested("camera", camera.validate());
+  p.nested("acoustic", acoustic.validate());
+  p.nested("wake", wake.validate());
+  p.nested("pressure", pressure.validate());
+  p.nested("vibration", vibration.validate());
+  p.nested("trajectory", trajectory.validate());
+  p.nested("output", output.validate());
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const std::string key = "faults[" + std::to_string(i) + "]";
+    p.nested(key, faults[i].validate());
+    const bool ranger = faults[i].kind == FaultKind::kDeadRanger;
+    const bool port = faults[i].kind == FaultKind::kPressureStuck || faults[i].kind == FaultKind::kPressureSaturated;
+    if (ranger)
+      p.require(static_cast<std::size_t>(faults[i].sensor) < rig.rangers.size(), key + ".sensor",
+                "no such ranger (rig has " + std::to_string(rig.rangers.size()) + ")");
+    if (port)
+      p.require(static_cast<std::size_t>(faults[i].sensor) < rig.pressure_ports.size(), key + ".sensor",
+                "no such pressure port (rig has " + std::to_string(rig.pressure_ports.size()) + ")");
+  }
+  for (const auto& port : rig.pressure_ports)
+    if (port.position_head_m.norm() > 0.5) p.add("rig.pressure_ports", "a port lies more than 0.5 m from the head");
+  return p.take();
+}
+
+SimConfig SimConfig::from_yaml(YAML::Node node, const std::string& source) {
+  SimConfig c;
+  if (node.IsMap()) {
+    const YAML::Node& cnode = node;
+    const YAML::Node water = cnode["water"];
+    if (water.IsDefined() && water.IsMap() && water["preset"].IsDefined()) {
+      const std::string preset = water["preset"].as<std::string>();
+      if (preset == "river") {
+        c.water = Water::river();
+      } else if (preset != "pool") {
+        throw ConfigError({config::location(source, water["preset"]) + ": water.preset: unknown preset '" + preset +
+                           "' (pool, river)"});
+      }
+      YAML::Node rest = YAML::Clone(water);
+      rest.remove("preset");
+      YAML::Node copy = YAML::Clone(node);
+      copy["water"] = rest;
+      node = copy;
+    }
+  }
+  config::load_into(c, node, source);
+  return c;
+}
+
+SimConfig SimConfig::load(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node node = config::load_file(path);
+  config::apply_overrides(node, overrides);
+  return from_yaml(node, path);
+}
+
+YAML::Node SimConfig::to_yaml() const { return config::to_yaml(*this); }
+
+}  // namespace trifuse::sim
