@@ -49,7 +49,7 @@ struct ThrusterState {
 };
 
 struct Propulsion {
-  double full_thrust_n = 2.9;         ///< forward thrust at full pulse [N] (0.3 kgf, 15 V) [E]
+  double full_thrust_n = 0.7;         ///< forward thrust at full pulse [N] [E]: sized so the propeller jet is lost in the sensor noise beyond p_y = 0.9 m, as the paper observes (docs/simulator/pressure.md)
   double reverse_efficiency = 0.8;    ///< reverse thrust / forward thrust at the same pulse [E]
   double full_spin_hz = 60.0;         ///< propeller rotation at full pulse [E]
   PropellerConfiguration straight{{2000.0, Rotation::kCCW}, {1000.0, Rotation::kCW}};

@@ -61,7 +61,7 @@ struct TargetGeometry {
   double hull_radius_m = 0.055;
   double hull_length_m = 0.30;
   double hull_gap_m = 0.01;             ///< from the propeller plane to the hull's rear cap
-  double thruster_spacing_m = 0.14;     ///< between the two thruster axes
+  double thruster_spacing_m = 0.10;     ///< between the two thruster axes [E] (jets reach the port array near by: docs/simulator/pressure.md)
   double thruster_radius_m = 0.019;     ///< motor housing
   double thruster_length_m = 0.055;
   double propeller_diameter_m = 0.045;
