@@ -29,7 +29,9 @@ struct SimulateArgs {
 
 int simulate(const SimulateArgs& a) {
   const sim::SimConfig config = sim::SimConfig::load(a.config, a.overrides);
-  const YAML::Node resolved = config.to_yaml();
+  YAML::Node resolved = config.to_yaml();
+  // How many threads ran does not change the data; keep it out of the dataset's bytes.
+  resolved.remove("threads");
   if (a.print_config) {
     std::cout << "# resolved from " << a.config << "\n" << config::dump(resolved) << "\n";
     return kOk;

@@ -2,6 +2,7 @@
 #include <exception>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   trifuse::cli::add_dataset_command(app, exit_code);
   trifuse::cli::add_info_command(app, exit_code);
   trifuse::cli::add_pending_commands(app, exit_code);
+  // Logs go to stderr; stdout carries only a command's results (problem lines, YAML).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("trifuse"));
   app.parse_complete_callback([&]() {
     spdlog::set_pattern("[%H:%M:%S] [%^%l%$] %v");
     spdlog::set_level(verbose ? spdlog::level::debug : quiet ? spdlog::level::warn : spdlog::level::info);

@@ -12,7 +12,8 @@ using namespace trifuse::data::testing;
 
 struct CliResult {
   int exit_code = -1;
-  std::string out;
+  std::string out;  ///< stdout: the command's results (problem lines)
+  std::string err;  ///< stderr: the log (summary, progress)
 };
 
 CliResult run_cli(const TempDir& tmp, const std::string& args) {
@@ -23,6 +24,7 @@ CliResult run_cli(const TempDir& tmp, const std::string& args) {
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_text(out);
+  r.err = read_text(tmp.sub("cli_stderr.txt"));
   return r;
 }
 
@@ -39,8 +41,8 @@ class DatasetCheckCli : public ::testing::Test {
 TEST_F(DatasetCheckCli, GoodDatasetExitsZero) {
   const auto r = run_cli(tmp_, "dataset check '" + ds() + "'");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("sound (3 cases checked)"), std::string::npos) << r.out;  // the spdlog summary
-  EXPECT_EQ(r.out.find(ds() + "/"), std::string::npos) << r.out;                 // no problem line
+  EXPECT_NE(r.err.find("sound (3 cases checked)"), std::string::npos) << r.err;  // the log's summary
+  EXPECT_TRUE(r.out.empty()) << r.out;                                            // no problem line
   const auto info = run_cli(tmp_, "dataset info '" + ds() + "'");
   EXPECT_EQ(info.exit_code, 0);
   EXPECT_NE(info.out.find("trifuse.dataset/1"), std::string::npos) << info.out;
