@@ -164,17 +164,25 @@ TEST(PressureArrayModel, RiverHeadHeaveIsARealSignal) {
   const Scene scene(PoolGeometry{}, TargetGeometry{}, TargetPose{});
   Water w = Water::river();
   w.current_mps = 0.0;  // heave alone
-  Rng rng(4);
-  PressureArrayModel model(PressureSimOptions{}, WakeOptions{}, w, rig, rng);
-  double lo = 1e300, hi = -1e300;
-  for (int k = 0; k < 100; ++k) {
-    const double p = model.sample(scene, rig.T_world_head_iso(), {}, 0.1 * k, rng)[4];
-    lo = std::min(lo, p);
-    hi = std::max(hi, p);
+  // Either the caller moves the head (the Simulator's way) or the model applies the heave.
+  for (bool by_model : {false, true}) {
+    PressureSimOptions opt;
+    opt.apply_head_heave = by_model;
+    Rng rng(4);
+    PressureArrayModel model(opt, WakeOptions{}, w, rig, rng);
+    double lo = 1e300, hi = -1e300;
+    for (int k = 0; k < 100; ++k) {
+      const double t = 0.1 * k;
+      Eigen::Isometry3d T = rig.T_world_head_iso();
+      if (!by_model) T.translation().z() += w.head_heave_amplitude_m * std::sin(2 * M_PI * t / w.head_heave_period_s);
+      const double p = model.sample(scene, T, {}, t, rng)[4];
+      lo = std::min(lo, p);
+      hi = std::max(hi, p);
+    }
+    // +-10 mm of heave: about +-98 Pa.
+    EXPECT_GT(hi - lo, 150.0) << by_model;
+    EXPECT_LT(hi - lo, 240.0) << by_model;
   }
-  // +-10 mm of heave: about +-98 Pa.
-  EXPECT_GT(hi - lo, 150.0);
-  EXPECT_LT(hi - lo, 240.0);
 }
 
 TEST(PressureArrayModel, RiverCurrentAddsItsStagnationLoad) {

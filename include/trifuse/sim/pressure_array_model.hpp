@@ -38,8 +38,8 @@ struct PressureSimOptions {
   double drift_tau_s = 5.0;
   double white_noise_pa = 2.8;            ///< RMS at OSR 2048 [S]
   double quantization_pa = 1.0;           ///< output step [S]
-  bool apply_head_heave = true;           ///< add Water::head_heave_* to the ports' depth (false when the
-                                          ///< caller already moves T_world_head)
+  bool apply_head_heave = false;          ///< add Water::head_heave_* to the ports' depth; off by default:
+                                          ///< the Simulator moves T_world_head itself, for every sensor
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -55,7 +55,7 @@ struct PressureSimOptions {
     v("drift_tau_s", drift_tau_s, "correlation time of the drift [s]");
     v("white_noise_pa", white_noise_pa, "RMS white noise per sample [Pa]");
     v("quantization_pa", quantization_pa, "output step [Pa]");
-    v("apply_head_heave", apply_head_heave, "add the water's head heave to the ports' depth");
+    v("apply_head_heave", apply_head_heave, "add the water's head heave to the ports' depth (off when the caller moves T_world_head)");
   }
 };
 
