@@ -21,6 +21,10 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 const double kGridX[] = {0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6};
 const double kGridY[] = {0.7, 0.9, 1.7, 1.9, 2.9, 3.1};
+// The body (hull, thrusters, propellers) seen end-on, as a disc: its half-width is half the
+// thruster spacing plus a propeller radius (7.25 cm with the defaults; the design note's 8 cm
+// was for 0.14 m spacing with a smaller hull overhang).
+const double kDiscRadius = 0.5 * (TargetGeometry{}.thruster_spacing_m + TargetGeometry{}.propeller_diameter_m);
 
 Scene scene_at(double x, double y, double heading_rad = 0.0) {
   TargetPose pose;
@@ -32,7 +36,7 @@ Scene scene_at(double x, double y, double heading_rad = 0.0) {
 
 // The design note's rig-geometry prediction, computed independently of the model: a beam sees
 // the target when the angle between its axis and the direction to the target centre, less the
-// angular radius atan(r / d) of an 8 cm disc, is within the detection half-angle.
+// angular radius atan(r / d) of the body's disc (kDiscRadius), is within the detection half-angle.
 int beams_predicted(const SensorRig& rig, const Eigen::Vector3d& centre, std::vector<bool>* which = nullptr,
                     std::vector<double>* margin_deg = nullptr) {
   const Eigen::Isometry3d T = rig.T_world_head_iso();
@@ -43,9 +47,9 @@ int beams_predicted(const SensorRig& rig, const Eigen::Vector3d& centre, std::ve
     const Eigen::Vector3d to = centre - o;
     const double d = to.norm();
     const double angle = std::acos(std::clamp(a.dot(to) / d, -1.0, 1.0));
-    const bool sees = angle - std::atan(0.08 / d) <= r.half_angle_deg * kDeg;
+    const bool sees = angle - std::atan(kDiscRadius / d) <= r.half_angle_deg * kDeg;
     if (which) which->push_back(sees);
-    if (margin_deg) margin_deg->push_back((angle - std::atan(0.08 / d)) / kDeg - r.half_angle_deg);
+    if (margin_deg) margin_deg->push_back((angle - std::atan(kDiscRadius / d)) / kDeg - r.half_angle_deg);
     n += sees;
   }
   return n;
@@ -108,11 +112,12 @@ TEST(RangerModel, GridCoverageMatchesRigGeometry) {
               exact, off_by_one, worse, in_2_to_4, in_none, model_2_to_4, model_none);
   std::printf("beams whose first echo is the frame: %d; prediction about the hull's middle: 2-4 %d, none %d\n", frame_only,
               hull_2_to_4, hull_none);
-  // The disc is an approximation of the body: where the model and it disagree, the beam sits at
-  // the edge of the predicted cone (the propellers reach 7.25 cm to the side, not 8).
-  EXPECT_GE(exact, 36);
+  // The disc is an approximation of the body (a sphere's angular radius for a body 14.5 cm wide
+  // and 11 cm high), and the model's cone edge is soft (beam pattern and threshold): where the
+  // two disagree, the beam sits within 2.5 deg of the predicted cone's edge.
+  EXPECT_GE(exact, 38);
   EXPECT_EQ(worse, 0);
-  EXPECT_LE(worst_margin, 3.0);
+  EXPECT_LE(worst_margin, 2.5);
   // The rig geometry itself (no model involved): 32 locations in 2-4 beams, 6 in none.
   EXPECT_EQ(in_2_to_4, 32);
   EXPECT_EQ(in_none, 6);

@@ -70,7 +70,7 @@ struct CameraSimOptions {
   double blade_fraction = 0.45;          ///< share of the disc covered by blades (at rest)
   // Jets of running thrusters.
   int jet_particles_full_thrust = 80;    ///< bubbles + particles per jet and frame at full thrust
-  double jet_reference_thrust_n = 2.9;   ///< "full thrust" for that count (Propulsion::full_thrust_n)
+  double jet_reference_thrust_n = 0.7;   ///< "full thrust" for that count (Propulsion::full_thrust_n)
   double jet_particle_diameter_m = 0.0015;
   double jet_length_m = 0.6;             ///< how far entrained particles are drawn along the jet
   double jet_spread = 0.094;             ///< jet half-width growth (same S as the wake model)
