@@ -1,4 +1,5 @@
 // The simulator end to end: configs, determinism, faults, moving leaders, the CLI.
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -179,6 +180,58 @@ TEST(Simulator, MovingLeaderRecordsItsTruth) {
   EXPECT_GT(std::hypot(last.x_m - first.x_m, last.y_m - first.y_m), 0.1);
   EXPECT_GT(last.heading_rad, first.heading_rad);  // a left turn
   EXPECT_TRUE(data::check_dataset(dir.string()).empty());
+  fs::remove_all(dir);
+}
+
+// The physics as it lands in the files: the wake seen in pressure.csv (after the reader's
+// still-water baseline) and the range noise in acoustic.csv, on simulated cases.
+double run_rms_over_still_rms(const data::CaseReader& cr) {
+  const Eigen::VectorXd base = cr.baseline_pa();
+  double still = 0, run = 0;
+  int n_still = 0, n_run = 0;
+  const double start = cr.header().environment["propellers_start_s"].as<double>();
+  for (const auto& row : cr.pressure()) {
+    const double ss = (row.p_abs_pa - base).squaredNorm();
+    if (row.still) {
+      still += ss;
+      n_still += static_cast<int>(base.size());
+    } else if (row.t_s >= start + 10) {  // once the wake has arrived
+      run += ss;
+      n_run += static_cast<int>(base.size());
+    }
+  }
+  return std::sqrt(run / n_run) / std::sqrt(still / n_still);
+}
+
+TEST(Simulator, WakeAndRangeNoiseInTheWrittenData) {
+  const fs::path dir = temp_dir("physics");
+  write_dataset(small_config({"cases.only=[x100_y070_S, x100_y170_S, x100_y290_S]", "timeline.still_water_s=30",
+                              "timeline.camera_start_after_run_s=20", "timeline.frames_per_case=1"}),
+                dir, 2);
+  const data::DatasetReader reader(dir.string());
+  const double near = run_rms_over_still_rms(reader.open_case("x100_y070_S"));
+  const double mid = run_rms_over_still_rms(reader.open_case("x100_y170_S"));
+  const double far = run_rms_over_still_rms(reader.open_case("x100_y290_S"));
+  EXPECT_GE(near, 10.0);
+  EXPECT_LE(mid, 2.0);
+  EXPECT_LE(far, 2.0);
+  // Range noise: the inner beams' readings of the target straight ahead, near and far.
+  auto spread = [&](const std::string& id, double expected_m) {
+    std::vector<double> r;
+    for (const auto& row : reader.open_case(id).acoustic())
+      if ((row.sensor == 1 || row.sensor == 2) && std::abs(row.range_m - expected_m) < 0.05) r.push_back(row.range_m);
+    double m = 0;
+    for (double v : r) m += v / static_cast<double>(r.size());
+    double var = 0;
+    for (double v : r) var += (v - m) * (v - m) / static_cast<double>(r.size() - 1);
+    EXPECT_GT(r.size(), 200u) << id;
+    return std::sqrt(var);
+  };
+  const double sd_near = spread("x100_y070_S", 0.20);
+  const double sd_far = spread("x100_y290_S", 2.40);
+  std::printf("wake RMS / still-water RMS: y=0.7 %.2f, y=1.7 %.2f, y=2.9 %.2f; range SD near %.2f mm, far %.2f mm\n",
+              near, mid, far, 1e3 * sd_near, 1e3 * sd_far);
+  EXPECT_GT(sd_far, 1.3 * sd_near) << sd_near << " vs " << sd_far;
   fs::remove_all(dir);
 }
 
