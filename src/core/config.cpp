@@ -20,6 +20,8 @@ std::string join_lines(const std::vector<std::string>& lines) {
 ConfigError::ConfigError(std::vector<std::string> problems)
     : Error(join_lines(problems)), problems_(std::move(problems)) {}
 
+std::string format_number(double v) { return config::detail::format_double(v); }
+
 namespace config {
 namespace detail {
 

@@ -11,7 +11,6 @@ namespace trifuse {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 
-std::string num(double v) { return config::detail::format_double(v); }
 }  // namespace
 
 PinholeIntrinsics PinholeIntrinsics::from_fov(int width_px, int height_px, double hfov_rad) {
@@ -53,8 +52,8 @@ std::vector<Problem> PinholeIntrinsics::validate() const {
   Problems p;
   p.require(width_px > 0, "width_px", "must be > 0 (got " + std::to_string(width_px) + ")");
   p.require(height_px > 0, "height_px", "must be > 0 (got " + std::to_string(height_px) + ")");
-  p.require(fx_px > 0, "fx_px", "must be > 0 (got " + num(fx_px) + ")");
-  p.require(fy_px > 0, "fy_px", "must be > 0 (got " + num(fy_px) + ")");
+  p.require(fx_px > 0, "fx_px", "must be > 0 (got " + format_number(fx_px) + ")");
+  p.require(fy_px > 0, "fy_px", "must be > 0 (got " + format_number(fy_px) + ")");
   p.require(cx_px >= 0 && cx_px <= width_px, "cx_px", "must lie inside the image [0, width_px]");
   p.require(cy_px >= 0 && cy_px <= height_px, "cy_px", "must lie inside the image [0, height_px]");
   return p.take();
@@ -81,7 +80,7 @@ std::vector<Problem> StereoCamera::validate() const {
   Problems p;
   p.nested("intrinsics", intrinsics.validate());
   p.require(baseline_m() > 1e-4, "T_head_right", "the two cameras must not coincide (baseline 0)");
-  p.require(frame_rate_hz > 0, "frame_rate_hz", "must be > 0 (got " + num(frame_rate_hz) + ")");
+  p.require(frame_rate_hz > 0, "frame_rate_hz", "must be > 0 (got " + format_number(frame_rate_hz) + ")");
   return p.take();
 }
 
@@ -94,10 +93,10 @@ Eigen::Vector3d Ranger::axis_head() const {
 std::vector<Problem> Ranger::validate() const {
   Problems p;
   p.require(!name.empty(), "name", "must not be empty");
-  p.require(half_angle_deg > 0 && half_angle_deg < 90, "half_angle_deg", "must be in (0, 90) (got " + num(half_angle_deg) + ")");
-  p.require(min_range_m >= 0, "min_range_m", "must be >= 0 (got " + num(min_range_m) + ")");
-  p.require(max_range_m > min_range_m, "max_range_m", "must be > min_range_m (got " + num(max_range_m) + ")");
-  p.require(rate_hz > 0, "rate_hz", "must be > 0 (got " + num(rate_hz) + ")");
+  p.require(half_angle_deg > 0 && half_angle_deg < 90, "half_angle_deg", "must be in (0, 90) (got " + format_number(half_angle_deg) + ")");
+  p.require(min_range_m >= 0, "min_range_m", "must be >= 0 (got " + format_number(min_range_m) + ")");
+  p.require(max_range_m > min_range_m, "max_range_m", "must be > min_range_m (got " + format_number(max_range_m) + ")");
+  p.require(rate_hz > 0, "rate_hz", "must be > 0 (got " + format_number(rate_hz) + ")");
   p.require(slot_offset_s >= 0 && (rate_hz <= 0 || slot_offset_s < 1.0 / rate_hz), "slot_offset_s",
             "must be in [0, 1/rate_hz)");
   return p.take();
@@ -106,7 +105,7 @@ std::vector<Problem> Ranger::validate() const {
 std::vector<Problem> PressurePort::validate() const {
   Problems p;
   p.require(!name.empty(), "name", "must not be empty");
-  p.require(std::abs(facing_head.norm() - 1.0) < 1e-3, "facing_head", "must be a unit vector (norm " + num(facing_head.norm()) + ")");
+  p.require(std::abs(facing_head.norm() - 1.0) < 1e-3, "facing_head", "must be a unit vector (norm " + format_number(facing_head.norm()) + ")");
   return p.take();
 }
 
@@ -125,7 +124,7 @@ std::vector<Problem> SensorRig::validate() const {
     p.require(names.insert(pressure_ports[i].name).second, key + ".name",
               "duplicate sensor name '" + pressure_ports[i].name + "'");
   }
-  p.require(pressure_rate_hz > 0, "pressure_rate_hz", "must be > 0 (got " + num(pressure_rate_hz) + ")");
+  p.require(pressure_rate_hz > 0, "pressure_rate_hz", "must be > 0 (got " + format_number(pressure_rate_hz) + ")");
   return p.take();
 }
 

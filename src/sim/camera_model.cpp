@@ -20,11 +20,6 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kWaterIndex = 1.333;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
 bool in01(double v) { return v >= 0 && v <= 1; }
 bool rgb01(const Eigen::Vector3d& c) { return c.minCoeff() >= 0 && c.maxCoeff() <= 1; }
 
@@ -39,53 +34,53 @@ std::vector<Problem> CameraSimOptions::validate() const {
   Problems p;
   p.require(width_px >= 8 && width_px <= 8192, "width_px", "must be in [8, 8192] (got " + std::to_string(width_px) + ")");
   p.require(height_px >= 8 && height_px <= 8192, "height_px", "must be in [8, 8192] (got " + std::to_string(height_px) + ")");
-  p.require(exposure > 0, "exposure", "must be > 0 (got " + num(exposure) + ")");
-  p.require(exposure_time_s >= 0 && exposure_time_s < 1, "exposure_time_s", "must be in [0, 1) s (got " + num(exposure_time_s) + ")");
-  p.require(illumination > 0, "illumination", "must be > 0 (got " + num(illumination) + ")");
-  p.require(downwelling_k_factor >= 0, "downwelling_k_factor", "must be >= 0 (got " + num(downwelling_k_factor) + ")");
-  p.require(in01(ambient_fraction), "ambient_fraction", "must be in [0, 1] (got " + num(ambient_fraction) + ")");
-  p.require(light_zenith_deg >= 0 && light_zenith_deg < 90, "light_zenith_deg", "must be in [0, 90) (got " + num(light_zenith_deg) + ")");
+  p.require(exposure > 0, "exposure", "must be > 0 (got " + format_number(exposure) + ")");
+  p.require(exposure_time_s >= 0 && exposure_time_s < 1, "exposure_time_s", "must be in [0, 1) s (got " + format_number(exposure_time_s) + ")");
+  p.require(illumination > 0, "illumination", "must be > 0 (got " + format_number(illumination) + ")");
+  p.require(downwelling_k_factor >= 0, "downwelling_k_factor", "must be >= 0 (got " + format_number(downwelling_k_factor) + ")");
+  p.require(in01(ambient_fraction), "ambient_fraction", "must be in [0, 1] (got " + format_number(ambient_fraction) + ")");
+  p.require(light_zenith_deg >= 0 && light_zenith_deg < 90, "light_zenith_deg", "must be in [0, 90) (got " + format_number(light_zenith_deg) + ")");
   p.require(std::isfinite(light_azimuth_deg), "light_azimuth_deg", "must be finite");
-  p.require(sky_radiance >= 0, "sky_radiance", "must be >= 0 (got " + num(sky_radiance) + ")");
-  p.require(tile_size_m > 0, "tile_size_m", "must be > 0 (got " + num(tile_size_m) + ")");
-  p.require(grout_width_m >= 0 && grout_width_m < tile_size_m, "grout_width_m", "must be in [0, tile_size_m) (got " + num(grout_width_m) + ")");
+  p.require(sky_radiance >= 0, "sky_radiance", "must be >= 0 (got " + format_number(sky_radiance) + ")");
+  p.require(tile_size_m > 0, "tile_size_m", "must be > 0 (got " + format_number(tile_size_m) + ")");
+  p.require(grout_width_m >= 0 && grout_width_m < tile_size_m, "grout_width_m", "must be in [0, tile_size_m) (got " + format_number(grout_width_m) + ")");
   p.require(rgb01(tile_rgb), "tile_rgb", "each channel must be in [0, 1]");
   p.require(rgb01(grout_rgb), "grout_rgb", "each channel must be in [0, 1]");
-  p.require(tile_variation >= 0 && tile_variation < 1, "tile_variation", "must be in [0, 1) (got " + num(tile_variation) + ")");
-  p.require(caustic_wavelength_m > 0, "caustic_wavelength_m", "must be > 0 (got " + num(caustic_wavelength_m) + ")");
-  p.require(caustic_slope_rms >= 0 && caustic_slope_rms < 0.5, "caustic_slope_rms", "must be in [0, 0.5) (got " + num(caustic_slope_rms) + ")");
+  p.require(tile_variation >= 0 && tile_variation < 1, "tile_variation", "must be in [0, 1) (got " + format_number(tile_variation) + ")");
+  p.require(caustic_wavelength_m > 0, "caustic_wavelength_m", "must be > 0 (got " + format_number(caustic_wavelength_m) + ")");
+  p.require(caustic_slope_rms >= 0 && caustic_slope_rms < 0.5, "caustic_slope_rms", "must be in [0, 0.5) (got " + format_number(caustic_slope_rms) + ")");
   p.require(caustic_waves >= 1 && caustic_waves <= 64, "caustic_waves", "must be in [1, 64] (got " + std::to_string(caustic_waves) + ")");
-  p.require(caustic_speed_factor >= 0, "caustic_speed_factor", "must be >= 0 (got " + num(caustic_speed_factor) + ")");
+  p.require(caustic_speed_factor >= 0, "caustic_speed_factor", "must be >= 0 (got " + format_number(caustic_speed_factor) + ")");
   p.require(caustic_texel_m > 0 && caustic_texel_m <= 0.5 * caustic_wavelength_m, "caustic_texel_m",
-            "must be in (0, caustic_wavelength_m / 2] (got " + num(caustic_texel_m) + ")");
-  p.require(caustic_max_gain >= 1, "caustic_max_gain", "must be >= 1 (got " + num(caustic_max_gain) + ")");
+            "must be in (0, caustic_wavelength_m / 2] (got " + format_number(caustic_texel_m) + ")");
+  p.require(caustic_max_gain >= 1, "caustic_max_gain", "must be >= 1 (got " + format_number(caustic_max_gain) + ")");
   p.require(rgb01(hull_rgb), "hull_rgb", "each channel must be in [0, 1]");
   p.require(rgb01(thruster_rgb), "thruster_rgb", "each channel must be in [0, 1]");
   p.require(rgb01(propeller_rgb), "propeller_rgb", "each channel must be in [0, 1]");
   p.require(rgb01(frame_rgb), "frame_rgb", "each channel must be in [0, 1]");
-  p.require(frame_specular >= 0, "frame_specular", "must be >= 0 (got " + num(frame_specular) + ")");
-  p.require(frame_shininess >= 1, "frame_shininess", "must be >= 1 (got " + num(frame_shininess) + ")");
+  p.require(frame_specular >= 0, "frame_specular", "must be >= 0 (got " + format_number(frame_specular) + ")");
+  p.require(frame_shininess >= 1, "frame_shininess", "must be >= 1 (got " + format_number(frame_shininess) + ")");
   p.require(propeller_blades >= 1 && propeller_blades <= 12, "propeller_blades", "must be in [1, 12] (got " + std::to_string(propeller_blades) + ")");
-  p.require(blade_fraction > 0 && blade_fraction <= 1, "blade_fraction", "must be in (0, 1] (got " + num(blade_fraction) + ")");
+  p.require(blade_fraction > 0 && blade_fraction <= 1, "blade_fraction", "must be in (0, 1] (got " + format_number(blade_fraction) + ")");
   p.require(jet_particles_full_thrust >= 0, "jet_particles_full_thrust", "must be >= 0 (got " + std::to_string(jet_particles_full_thrust) + ")");
-  p.require(jet_reference_thrust_n > 0, "jet_reference_thrust_n", "must be > 0 (got " + num(jet_reference_thrust_n) + ")");
-  p.require(jet_particle_diameter_m > 0, "jet_particle_diameter_m", "must be > 0 (got " + num(jet_particle_diameter_m) + ")");
-  p.require(jet_length_m > 0, "jet_length_m", "must be > 0 (got " + num(jet_length_m) + ")");
-  p.require(jet_spread >= 0, "jet_spread", "must be >= 0 (got " + num(jet_spread) + ")");
-  p.require(in01(bubble_fraction), "bubble_fraction", "must be in [0, 1] (got " + num(bubble_fraction) + ")");
-  p.require(snow_diameter_m > 0, "snow_diameter_m", "must be > 0 (got " + num(snow_diameter_m) + ")");
-  p.require(snow_max_range_m > 0 && snow_max_range_m <= 10, "snow_max_range_m", "must be in (0, 10] m (got " + num(snow_max_range_m) + ")");
-  p.require(in01(snow_albedo), "snow_albedo", "must be in [0, 1] (got " + num(snow_albedo) + ")");
+  p.require(jet_reference_thrust_n > 0, "jet_reference_thrust_n", "must be > 0 (got " + format_number(jet_reference_thrust_n) + ")");
+  p.require(jet_particle_diameter_m > 0, "jet_particle_diameter_m", "must be > 0 (got " + format_number(jet_particle_diameter_m) + ")");
+  p.require(jet_length_m > 0, "jet_length_m", "must be > 0 (got " + format_number(jet_length_m) + ")");
+  p.require(jet_spread >= 0, "jet_spread", "must be >= 0 (got " + format_number(jet_spread) + ")");
+  p.require(in01(bubble_fraction), "bubble_fraction", "must be in [0, 1] (got " + format_number(bubble_fraction) + ")");
+  p.require(snow_diameter_m > 0, "snow_diameter_m", "must be > 0 (got " + format_number(snow_diameter_m) + ")");
+  p.require(snow_max_range_m > 0 && snow_max_range_m <= 10, "snow_max_range_m", "must be in (0, 10] m (got " + format_number(snow_max_range_m) + ")");
+  p.require(in01(snow_albedo), "snow_albedo", "must be in [0, 1] (got " + format_number(snow_albedo) + ")");
   p.require(vibration_amplitude_m >= 0 && vibration_amplitude_m < 0.05, "vibration_amplitude_m",
-            "must be in [0, 0.05) m (got " + num(vibration_amplitude_m) + ")");
-  p.require(shift_limit_m >= 0, "shift_limit_m", "must be >= 0 (got " + num(shift_limit_m) + ")");
-  p.require(read_noise_sigma >= 0 && read_noise_sigma < 0.5, "read_noise_sigma", "must be in [0, 0.5) (got " + num(read_noise_sigma) + ")");
+            "must be in [0, 0.05) m (got " + format_number(vibration_amplitude_m) + ")");
+  p.require(shift_limit_m >= 0, "shift_limit_m", "must be >= 0 (got " + format_number(shift_limit_m) + ")");
+  p.require(read_noise_sigma >= 0 && read_noise_sigma < 0.5, "read_noise_sigma", "must be in [0, 0.5) (got " + format_number(read_noise_sigma) + ")");
   p.require(shot_noise_sigma_full_scale >= 0 && shot_noise_sigma_full_scale < 0.5, "shot_noise_sigma_full_scale",
-            "must be in [0, 0.5) (got " + num(shot_noise_sigma_full_scale) + ")");
-  p.require(vignetting >= 0 && vignetting < 1, "vignetting", "must be in [0, 1) (got " + num(vignetting) + ")");
-  p.require(gamma >= 1 && gamma <= 3, "gamma", "must be in [1, 3] (got " + num(gamma) + ")");
+            "must be in [0, 0.5) (got " + format_number(shot_noise_sigma_full_scale) + ")");
+  p.require(vignetting >= 0 && vignetting < 1, "vignetting", "must be in [0, 1) (got " + format_number(vignetting) + ")");
+  p.require(gamma >= 1 && gamma <= 3, "gamma", "must be in [1, 3] (got " + format_number(gamma) + ")");
   p.require(forward_scatter_reference_width_px > 0, "forward_scatter_reference_width_px",
-            "must be > 0 (got " + num(forward_scatter_reference_width_px) + ")");
+            "must be > 0 (got " + format_number(forward_scatter_reference_width_px) + ")");
   p.require(jpeg_quality >= 1 && jpeg_quality <= 100, "jpeg_quality", "must be in [1, 100] (got " + std::to_string(jpeg_quality) + ")");
   return p.take();
 }

@@ -5,31 +5,23 @@
 
 namespace trifuse::sim {
 
-namespace {
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-}  // namespace
-
 std::vector<Problem> PressureSimOptions::validate() const {
   Problems p;
   p.require(atmospheric_pa > 50000 && atmospheric_pa < 120000, "atmospheric_pa",
-            "must be in (50000, 120000) (got " + num(atmospheric_pa) + ")");
-  p.require(gravity_mps2 > 9 && gravity_mps2 < 10.5, "gravity_mps2", "must be in (9, 10.5) (got " + num(gravity_mps2) + ")");
-  p.require(sample_period_s > 0, "sample_period_s", "must be > 0 (got " + num(sample_period_s) + ")");
+            "must be in (50000, 120000) (got " + format_number(atmospheric_pa) + ")");
+  p.require(gravity_mps2 > 9 && gravity_mps2 < 10.5, "gravity_mps2", "must be in (9, 10.5) (got " + format_number(gravity_mps2) + ")");
+  p.require(sample_period_s > 0, "sample_period_s", "must be > 0 (got " + format_number(sample_period_s) + ")");
   p.require(port_side_coefficient >= -1 && port_side_coefficient <= 1, "port_side_coefficient",
-            "must be in [-1, 1] (got " + num(port_side_coefficient) + ")");
+            "must be in [-1, 1] (got " + format_number(port_side_coefficient) + ")");
   p.require(port_back_coefficient >= -1.5 && port_back_coefficient <= 1, "port_back_coefficient",
-            "must be in [-1.5, 1] (got " + num(port_back_coefficient) + ")");
+            "must be in [-1.5, 1] (got " + format_number(port_back_coefficient) + ")");
   p.require(turbulence_port_correlation >= 0 && turbulence_port_correlation <= 1, "turbulence_port_correlation",
-            "must be in [0, 1] (got " + num(turbulence_port_correlation) + ")");
-  p.require(offset_sd_pa >= 0, "offset_sd_pa", "must be >= 0 (got " + num(offset_sd_pa) + ")");
-  p.require(drift_sd_pa >= 0, "drift_sd_pa", "must be >= 0 (got " + num(drift_sd_pa) + ")");
-  p.require(drift_tau_s > 0, "drift_tau_s", "must be > 0 (got " + num(drift_tau_s) + ")");
-  p.require(white_noise_pa >= 0, "white_noise_pa", "must be >= 0 (got " + num(white_noise_pa) + ")");
-  p.require(quantization_pa >= 0, "quantization_pa", "must be >= 0 (0 = no quantization) (got " + num(quantization_pa) + ")");
+            "must be in [0, 1] (got " + format_number(turbulence_port_correlation) + ")");
+  p.require(offset_sd_pa >= 0, "offset_sd_pa", "must be >= 0 (got " + format_number(offset_sd_pa) + ")");
+  p.require(drift_sd_pa >= 0, "drift_sd_pa", "must be >= 0 (got " + format_number(drift_sd_pa) + ")");
+  p.require(drift_tau_s > 0, "drift_tau_s", "must be > 0 (got " + format_number(drift_tau_s) + ")");
+  p.require(white_noise_pa >= 0, "white_noise_pa", "must be >= 0 (got " + format_number(white_noise_pa) + ")");
+  p.require(quantization_pa >= 0, "quantization_pa", "must be >= 0 (0 = no quantization) (got " + format_number(quantization_pa) + ")");
   return p.take();
 }
 

@@ -11,11 +11,6 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kGolden = 2.399963229728653;  // golden angle [rad]
 constexpr double kLn2 = 0.69314718055994530942;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 EchoSource source_of(Material m) {
   switch (m) {
@@ -77,13 +72,13 @@ std::vector<Problem> AcousticSimOptions::validate() const {
   p.require(rays_frame >= 0, "rays_frame", "must be >= 0 (got " + std::to_string(rays_frame) + ")");
   p.require(rays_image >= 0, "rays_image", "must be >= 0 (got " + std::to_string(rays_image) + ")");
   p.require(beam_width_3db_deg > 0 && beam_width_3db_deg < 180, "beam_width_3db_deg",
-            "must be in (0, 180) (got " + num(beam_width_3db_deg) + ")");
-  p.require(echo_threshold_db < 0, "echo_threshold_db", "must be < 0 dB (got " + num(echo_threshold_db) + ")");
+            "must be in (0, 180) (got " + format_number(beam_width_3db_deg) + ")");
+  p.require(echo_threshold_db < 0, "echo_threshold_db", "must be < 0 dB (got " + format_number(echo_threshold_db) + ")");
   p.require(range_resolution_m > 0 && range_resolution_m < 1, "range_resolution_m",
-            "must be in (0, 1) (got " + num(range_resolution_m) + ")");
-  p.require(absorption_db_per_m >= 0, "absorption_db_per_m", "must be >= 0 (got " + num(absorption_db_per_m) + ")");
+            "must be in (0, 1) (got " + format_number(range_resolution_m) + ")");
+  p.require(absorption_db_per_m >= 0, "absorption_db_per_m", "must be >= 0 (got " + format_number(absorption_db_per_m) + ")");
   const auto unit = [&](double v, const char* key) {
-    p.require(v >= 0 && v <= 1, key, "must be in [0, 1] (got " + num(v) + ")");
+    p.require(v >= 0 && v <= 1, key, "must be in [0, 1] (got " + format_number(v) + ")");
   };
   unit(target_reflectivity, "target_reflectivity");
   unit(target_diffuse, "target_diffuse");
@@ -99,11 +94,11 @@ std::vector<Problem> AcousticSimOptions::validate() const {
             "outlier + dropout + ghost probabilities must not exceed 1");
   for (auto [v, key] : {std::pair{target_lobe_deg, "target_lobe_deg"}, std::pair{pool_lobe_deg, "pool_lobe_deg"},
                         std::pair{surface_lobe_deg, "surface_lobe_deg"}})
-    p.require(v > 0 && v <= 90, key, "must be in (0, 90] (got " + num(v) + ")");
+    p.require(v > 0 && v <= 90, key, "must be in (0, 90] (got " + format_number(v) + ")");
   p.require(assumed_sound_speed_mps > 1300 && assumed_sound_speed_mps < 1700, "assumed_sound_speed_mps",
-            "must be in (1300, 1700) (got " + num(assumed_sound_speed_mps) + ")");
-  p.require(noise_sigma_m >= 0, "noise_sigma_m", "must be >= 0 (got " + num(noise_sigma_m) + ")");
-  p.require(noise_sigma_per_m >= 0, "noise_sigma_per_m", "must be >= 0 (got " + num(noise_sigma_per_m) + ")");
+            "must be in (1300, 1700) (got " + format_number(assumed_sound_speed_mps) + ")");
+  p.require(noise_sigma_m >= 0, "noise_sigma_m", "must be >= 0 (got " + format_number(noise_sigma_m) + ")");
+  p.require(noise_sigma_per_m >= 0, "noise_sigma_per_m", "must be >= 0 (got " + format_number(noise_sigma_per_m) + ")");
   return p.take();
 }
 

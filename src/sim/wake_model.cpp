@@ -7,24 +7,19 @@ namespace trifuse::sim {
 
 namespace {
 constexpr double kLn2 = 0.69314718055994530942;
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 }  // namespace
 
 std::vector<Problem> WakeOptions::validate() const {
   Problems p;
   p.require(centreline_decay_b > 0 && centreline_decay_b < 20, "centreline_decay_b",
-            "must be in (0, 20) (got " + num(centreline_decay_b) + ")");
-  p.require(spread_rate_s > 0 && spread_rate_s < 1, "spread_rate_s", "must be in (0, 1) (got " + num(spread_rate_s) + ")");
+            "must be in (0, 20) (got " + format_number(centreline_decay_b) + ")");
+  p.require(spread_rate_s > 0 && spread_rate_s < 1, "spread_rate_s", "must be in (0, 1) (got " + format_number(spread_rate_s) + ")");
   p.require(turbulence_intensity >= 0 && turbulence_intensity < 1, "turbulence_intensity",
-            "must be in [0, 1) (got " + num(turbulence_intensity) + ")");
-  p.require(turbulence_time_s > 0, "turbulence_time_s", "must be > 0 (got " + num(turbulence_time_s) + ")");
+            "must be in [0, 1) (got " + format_number(turbulence_intensity) + ")");
+  p.require(turbulence_time_s > 0, "turbulence_time_s", "must be > 0 (got " + format_number(turbulence_time_s) + ")");
   p.require(front_speed_ratio > 0 && front_speed_ratio <= 1, "front_speed_ratio",
-            "must be in (0, 1] (got " + num(front_speed_ratio) + ")");
-  p.require(spin_up_s >= 0, "spin_up_s", "must be >= 0 (got " + num(spin_up_s) + ")");
+            "must be in (0, 1] (got " + format_number(front_speed_ratio) + ")");
+  p.require(spin_up_s >= 0, "spin_up_s", "must be >= 0 (got " + format_number(spin_up_s) + ")");
   return p.take();
 }
 

@@ -7,6 +7,10 @@
 
 namespace trifuse {
 
+/// A number as validation messages print it: the shortest text that reads back as the same
+/// double ("0.1", "-3", ".nan").
+std::string format_number(double v);
+
 /// One thing wrong with a configuration: the dotted key path and what is wrong with it.
 struct Problem {
   std::string key;      ///< dotted path, e.g. "camera.width_px" or "rangers[2].yaw_deg"
