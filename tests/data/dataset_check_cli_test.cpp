@@ -78,6 +78,32 @@ TEST_F(DatasetCheckCli, BadTimestampAndCorruptImageAreBothListed) {
   EXPECT_EQ(problem_lines, 1u) << capped.out;
 }
 
+TEST_F(DatasetCheckCli, TruncatedCsvDecreasingTimeAndMissingKeyAreEachNamed) {
+  // pressure.csv cut in the middle of a line.
+  const std::string pressure = read_text(ds() + "/cases/c0/pressure.csv");
+  write_text(ds() + "/cases/c0/pressure.csv", pressure.substr(0, pressure.size() / 2));
+  // frames.csv with a timestamp that goes back.
+  auto frames = read_lines(ds() + "/cases/c1/frames.csv");
+  ASSERT_GE(frames.size(), 3u);
+  std::swap(frames[1], frames[2]);
+  write_lines(ds() + "/cases/c1/frames.csv", frames);
+  // case.yaml without its truth's direction.
+  auto yaml = read_lines(ds() + "/cases/c2/case.yaml");
+  std::vector<std::string> kept;
+  for (const auto& l : yaml)
+    if (l.find("direction:") == std::string::npos) kept.push_back(l);
+  ASSERT_LT(kept.size(), yaml.size());
+  write_lines(ds() + "/cases/c2/case.yaml", kept);
+
+  const auto r = run_cli(tmp_, "dataset check '" + ds() + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find(ds() + "/cases/c0/pressure.csv:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("truncated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(ds() + "/cases/c1/frames.csv:3:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(ds() + "/cases/c2/case.yaml"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("direction"), std::string::npos) << r.out;
+}
+
 TEST_F(DatasetCheckCli, MissingDatasetYamlExitsOne) {
   fs::remove(ds() + "/dataset.yaml");
   const auto r = run_cli(tmp_, "dataset check '" + ds() + "'");
