@@ -13,6 +13,6 @@ out="${TRIFUSE_OUT:-$root/out}"
 
 echo "main job: simulate configs/sim/quick.yaml -> $out/datasets/quick, then dataset check"
 echo "(the benchmark harness, \`trifuse bench configs/experiments/quick.yaml\`, comes in a later issue)"
-"$trifuse" simulate "$root/configs/sim/quick.yaml" --out "$out/datasets/quick" "$@"
+"$trifuse" simulate "$root/configs/sim/quick.yaml" --out "$out/datasets/quick" --overwrite "$@"
 "$trifuse" dataset check "$out/datasets/quick"
 "$trifuse" dataset info "$out/datasets/quick"
