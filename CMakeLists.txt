@@ -51,13 +51,6 @@ else()
   set(TRIFUSE_YAML_TARGET yaml-cpp)
 endif()
 
-execute_process(COMMAND git rev-parse --short HEAD
-                WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
-                OUTPUT_VARIABLE TRIFUSE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT TRIFUSE_GIT_REVISION)
-  set(TRIFUSE_GIT_REVISION "unknown")
-endif()
 if(TRIFUSE_WITH_TORCH)
   set(TRIFUSE_WITH_TORCH_BOOL true)
 else()
@@ -68,14 +61,24 @@ if(TRIFUSE_BUILD_GEOMETRY)
 else()
   set(TRIFUSE_BUILD_GEOMETRY_BOOL false)
 endif()
-configure_file(cmake/build_info.hpp.in
-               "${CMAKE_CURRENT_BINARY_DIR}/include/trifuse/core/build_info.hpp" @ONLY)
+# build_info.hpp names the git revision; it is refreshed at every build (cmake/BuildInfo.cmake).
+set(TRIFUSE_BUILD_INFO "${CMAKE_CURRENT_BINARY_DIR}/include/trifuse/core/build_info.hpp")
+add_custom_target(trifuse_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${TRIFUSE_BUILD_INFO}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -DTRIFUSE_WITH_TORCH_BOOL=${TRIFUSE_WITH_TORCH_BOOL}
+          -DTRIFUSE_BUILD_GEOMETRY_BOOL=${TRIFUSE_BUILD_GEOMETRY_BOOL}
+          "-DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}"
+          -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${TRIFUSE_BUILD_INFO}
+  COMMENT "" VERBATIM)
 
 # --- layers: one library per folder, exported as trifuse::<layer> -------------
 trifuse_add_layer(core
   PUBLIC_DEPS Eigen3::Eigen opencv_core ${TRIFUSE_YAML_TARGET} Threads::Threads)
 target_include_directories(trifuse_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+add_dependencies(trifuse_core trifuse_build_info)
 trifuse_add_layer(data
   PUBLIC_DEPS trifuse::core
   PRIVATE_DEPS opencv_imgcodecs opencv_imgproc)
@@ -97,7 +100,9 @@ trifuse_add_layer(eval
   PUBLIC_DEPS trifuse::core trifuse::data trifuse::fusion
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
+add_dependencies(trifuse_data trifuse_build_info)
 add_subdirectory(src/cli)
+add_dependencies(trifuse_cli trifuse_build_info)
 
 if(BUILD_TESTING)
   enable_testing()

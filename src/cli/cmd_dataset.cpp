@@ -48,14 +48,23 @@ void run_check(const CheckArgs& args, int& exit_code) {
   }
 }
 
-void run_info(const std::string& dir, int& exit_code) {
+std::string generator_summary(const YAML::Node& g, bool full) {
+  if (g.IsNull()) return "none (recorded data)";
+  if (full) return "\n" + config::dump(g);
+  std::string s = "simulated";
+  if (g.IsMap() && g["variant"].IsScalar()) s += ", variant " + g["variant"].Scalar();
+  if (g.IsMap() && g["water"].IsMap() && g["water"]["name"].IsScalar()) s += ", water " + g["water"]["name"].Scalar();
+  return s + " (--generator prints the full config)";
+}
+
+void run_info(const std::string& dir, bool full_generator, int& exit_code) {
   const data::DatasetReader reader(dir);
   const auto& h = reader.header();
   std::cout << "dataset:    " << dir << "\n"
             << "format:     " << h.format << "\n"
             << "created_by: " << h.created_by << "\n"
             << "seed:       " << h.seed << "\n"
-            << "generator:  " << (h.generator.IsNull() ? std::string("none (recorded data)") : "\n" + config::dump(h.generator))
+            << "generator:  " << generator_summary(h.generator, full_generator)
             << "\n"
             << "rig:        camera " << h.rig.camera.intrinsics.width_px << "x" << h.rig.camera.intrinsics.height_px
             << " px at " << h.rig.camera.frame_rate_hz << " Hz, " << h.rig.rangers.size() << " rangers, "
@@ -109,9 +118,11 @@ void add_dataset_command(CLI::App& app, int& exit_code) {
   check->callback([check_args, &exit_code]() { run_check(*check_args, exit_code); });
 
   auto info_dir = std::make_shared<std::string>();
+  auto full_generator = std::make_shared<bool>(false);
   auto* info = ds->add_subcommand("info", "Print a dataset's header and the counts of every case.");
   info->add_option("DIR", *info_dir, "Dataset directory (holds dataset.yaml)")->required();
-  info->callback([info_dir, &exit_code]() { run_info(*info_dir, exit_code); });
+  info->add_flag("--generator", *full_generator, "Print the full generating config");
+  info->callback([info_dir, full_generator, &exit_code]() { run_info(*info_dir, *full_generator, exit_code); });
 }
 
 }  // namespace trifuse::cli
