@@ -18,10 +18,7 @@ water:
   temperature_c: 15
   current_mps: 0.3
 acoustic:
-  noise_sigma_m: 0.010
-  noise_sigma_per_m: 0.003
-  outlier_probability: 0.10
-  dropout_probability: 0.10
+  preset: river    # sigma 10 mm + 0.3 % of range, 10 % outliers and 10 % dropouts
 timeline:
   frames_per_case: 40
 camera:

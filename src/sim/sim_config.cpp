@@ -69,26 +69,43 @@ std::vector<Problem> SimConfig::validate() const {
   return p.take();
 }
 
-SimConfig SimConfig::from_yaml(YAML::Node node, const std::string& source) {
-  SimConfig c;
-  if (node.IsMap()) {
-    const YAML::Node& cnode = node;
-    const YAML::Node water = cnode["water"];
-    if (water.IsDefined() && water.IsMap() && water["preset"].IsDefined()) {
-      const std::string preset = water["preset"].as<std::string>();
-      if (preset == "river") {
-        c.water = Water::river();
-      } else if (preset != "pool") {
-        throw ConfigError({config::location(source, water["preset"]) + ": water.preset: unknown preset '" + preset +
-                           "' (pool, river)"});
-      }
-      YAML::Node rest = YAML::Clone(water);
-      rest.remove("preset");
-      YAML::Node copy = YAML::Clone(node);
-      copy["water"] = rest;
-      node = copy;
+namespace {
+
+// A section with presets (`water: {preset: river, ...}`): the preset gives the section's starting
+// values, its other keys apply on top. Removes `preset` from the node so the reader does not see it.
+template <class T>
+void take_preset(YAML::Node& node, const char* section, const std::vector<std::pair<std::string, T>>& presets,
+                 T& target, const std::string& source) {
+  if (!node.IsMap()) return;
+  const YAML::Node& cnode = node;
+  const YAML::Node sec = cnode[section];
+  if (!sec.IsDefined() || !sec.IsMap() || !sec["preset"].IsDefined()) return;
+  const std::string name = sec["preset"].IsScalar() ? sec["preset"].Scalar() : std::string();
+  std::string known;
+  bool found = false;
+  for (const auto& [preset_name, value] : presets) {
+    known += (known.empty() ? "" : ", ") + preset_name;
+    if (preset_name == name) {
+      target = value;
+      found = true;
     }
   }
+  if (!found)
+    throw ConfigError({config::location(source, sec["preset"]) + ": " + section + ".preset: unknown preset '" + name +
+                       "' (" + known + ")"});
+  YAML::Node rest = YAML::Clone(sec);
+  rest.remove("preset");
+  node[section] = rest;
+}
+
+}  // namespace
+
+SimConfig SimConfig::from_yaml(YAML::Node node, const std::string& source) {
+  SimConfig c;
+  node = YAML::Clone(node);
+  take_preset<Water>(node, "water", {{"pool", Water::pool()}, {"river", Water::river()}}, c.water, source);
+  take_preset<AcousticSimOptions>(node, "acoustic", {{"pool", AcousticSimOptions{}}, {"river", AcousticSimOptions::river()}},
+                                  c.acoustic, source);
   config::load_into(c, node, source);
   return c;
 }

@@ -68,6 +68,8 @@ TEST(SimConfig, ShippedConfigsLoadAndPlanTheirCases) {
   EXPECT_EQ(SimConfig::load(kConfigs + "paper.yaml").timeline.frames_per_case, 800);
   EXPECT_EQ(Simulator(SimConfig::load(kConfigs + "field.yaml")).cases().size(), 18u);
   EXPECT_EQ(SimConfig::load(kConfigs + "field.yaml").water.name, "river");
+  EXPECT_EQ(SimConfig::load(kConfigs + "field.yaml").acoustic.outlier_probability,
+            AcousticSimOptions::river().outlier_probability);
   EXPECT_EQ(Simulator(SimConfig::load(kConfigs + "offgrid.yaml")).cases().size(), 126u);
   EXPECT_EQ(SimConfig::load(kConfigs + "faults.yaml").faults.size(), 5u);
   EXPECT_EQ(SimConfig::load(kConfigs + "trajectory.yaml").variant, Variant::kTrajectory);
@@ -91,6 +93,7 @@ TEST(SimConfig, RejectsUnknownKeysAndBadValuesWithTheirPath) {
     EXPECT_NE(w.find("faults[0].sensor: no such ranger"), std::string::npos) << w;
   }
   EXPECT_THROW(SimConfig::load(kConfigs + "quick.yaml", {"water.preset=ocean"}), ConfigError);
+  EXPECT_THROW(SimConfig::load(kConfigs + "quick.yaml", {"acoustic.preset=lake"}), ConfigError);
   const SimConfig river = SimConfig::load(kConfigs + "quick.yaml", {"water.preset=river", "water.temperature_c=8"});
   EXPECT_EQ(river.water.name, "river");
   EXPECT_EQ(river.water.temperature_c, 8.0);

@@ -110,8 +110,8 @@ struct SimConfig {
   OutputOptions output;
 
   /// Loads a config file, applies `overrides` (dotted.key=value), rejects unknown keys and
-  /// invalid values (ConfigError lists them all). `water.preset: pool | river` selects the
-  /// starting values of the water section before its other keys apply.
+  /// invalid values (ConfigError lists them all). `water.preset` and `acoustic.preset`
+  /// (pool | river) select the starting values of their section before its other keys apply.
   static SimConfig load(const std::string& path, const std::vector<std::string>& overrides = {});
   static SimConfig from_yaml(YAML::Node node, const std::string& source);
   YAML::Node to_yaml() const;
