@@ -1,5 +1,6 @@
 #include "trifuse/core/config.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -65,15 +66,46 @@ void Reader::problem(const YAML::Node& at, const std::string& path, const std::s
   problems_->push_back(location(source_, at) + ": " + (path.empty() ? std::string("(root)") : path) + ": " + message);
 }
 
+namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
 void Reader::finish() {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
-    if (seen_.count(key) == 0) {
+    if (seen_.count(key) != 0) continue;
+    // Suggest the nearest known key; list them all only when there are few.
+    std::string best;
+    std::size_t best_d = std::numeric_limits<std::size_t>::max();
+    for (const auto& k : seen_) {
+      const std::size_t d = edit_distance(key, k);
+      if (d < best_d) best_d = d, best = k;
+    }
+    std::string hint;
+    if (!best.empty() && best_d <= std::max<std::size_t>(2, key.size() / 3)) {
+      hint = " (did you mean '" + best + "'?)";
+    } else if (seen_.size() <= 12) {
       std::string known;
       for (const auto& k : seen_) known += (known.empty() ? "" : ", ") + k;
-      problem(kv.first, join(key), "unknown key (known keys here: " + known + ")");
+      hint = " (known keys here: " + known + ")";
+    } else {
+      hint = " (--print-config lists the known keys)";
     }
+    problem(kv.first, join(key), "unknown key" + hint);
   }
 }
 
@@ -265,17 +297,48 @@ std::string dump(const YAML::Node& node) {
   return out.c_str();
 }
 
-void throw_if_problems(const std::vector<Problem>& problems, const YAML::Node& root, const std::string& source,
-                       const std::string& path) {
-  if (problems.empty()) return;
+namespace {
+
+// The key path an override assigns, normalised to the Problem key spelling ("a.b[2].c").
+std::string override_key(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const auto parts = split_path(assignment.substr(0, eq));
+  std::string key;
+  for (const auto& p : parts) key += is_index(p) ? "[" + p + "]" : (key.empty() ? "" : ".") + p;
+  return key;
+}
+
+bool same_or_nested(const std::string& key, const std::string& prefix) {
+  return key == prefix || (key.size() > prefix.size() && key.compare(0, prefix.size(), prefix) == 0 &&
+                           (key[prefix.size()] == '.' || key[prefix.size()] == '['));
+}
+
+}  // namespace
+
+std::vector<std::string> locate_problems(const std::vector<Problem>& problems, const YAML::Node& root,
+                                         const std::string& source, const std::string& path,
+                                         const std::vector<std::string>& overrides) {
   std::vector<std::string> lines;
   for (const auto& p : problems) {
     const std::string full = path.empty() ? p.key : (p.key.empty() ? path : path + "." + p.key);
-    const YAML::Node at = find(root, p.key);
-    lines.push_back(location(source, at.IsDefined() ? at : root) + ": " + (full.empty() ? "(root)" : full) + ": " +
-                    p.message);
+    std::string where;
+    for (const auto& o : overrides) {
+      const std::string k = override_key(o);
+      if (!k.empty() && (same_or_nested(full, k) || same_or_nested(k, full))) where = "--set " + o;
+    }
+    if (where.empty()) {
+      const YAML::Node at = find(root, p.key);
+      where = location(source, at.IsDefined() ? at : root);
+    }
+    lines.push_back(where + ": " + (full.empty() ? "(root)" : full) + ": " + p.message);
   }
-  throw ConfigError(lines);
+  return lines;
+}
+
+void throw_if_problems(const std::vector<Problem>& problems, const YAML::Node& root, const std::string& source,
+                       const std::string& path) {
+  if (problems.empty()) return;
+  throw ConfigError(locate_problems(problems, root, source, path));
 }
 
 }  // namespace config

@@ -72,15 +72,16 @@ std::vector<Problem> SimConfig::validate() const {
 namespace {
 
 // A section with presets (`water: {preset: river, ...}`): the preset gives the section's starting
-// values, its other keys apply on top. Removes `preset` from the node so the reader does not see it.
+// values, its other keys apply on top. Consumes the `preset` key of `node`, keeping the marks
+// (file lines) of every other key.
 template <class T>
 void take_preset(YAML::Node& node, const char* section, const std::vector<std::pair<std::string, T>>& presets,
                  T& target, const std::string& source) {
   if (!node.IsMap()) return;
-  const YAML::Node& cnode = node;
-  const YAML::Node sec = cnode[section];
+  YAML::Node sec = node[section];
   if (!sec.IsDefined() || !sec.IsMap() || !sec["preset"].IsDefined()) return;
-  const std::string name = sec["preset"].IsScalar() ? sec["preset"].Scalar() : std::string();
+  const YAML::Node preset = sec["preset"];
+  const std::string name = preset.IsScalar() ? preset.Scalar() : std::string();
   std::string known;
   bool found = false;
   for (const auto& [preset_name, value] : presets) {
@@ -91,29 +92,41 @@ void take_preset(YAML::Node& node, const char* section, const std::vector<std::p
     }
   }
   if (!found)
-    throw ConfigError({config::location(source, sec["preset"]) + ": " + section + ".preset: unknown preset '" + name +
-                       "' (" + known + ")"});
-  YAML::Node rest = YAML::Clone(sec);
-  rest.remove("preset");
-  node[section] = rest;
+    throw ConfigError({config::location(source, preset) + ": " + section + ".preset: unknown preset '" + name + "' (" +
+                       known + ")"});
+  sec.remove("preset");
+}
+
+void take_presets(SimConfig& c, YAML::Node& node, const std::string& source) {
+  take_preset<Water>(node, "water", {{"pool", Water::pool()}, {"river", Water::river()}}, c.water, source);
+  take_preset<AcousticSimOptions>(node, "acoustic", {{"pool", AcousticSimOptions{}}, {"river", AcousticSimOptions::river()}},
+                                  c.acoustic, source);
 }
 
 }  // namespace
 
 SimConfig SimConfig::from_yaml(YAML::Node node, const std::string& source) {
   SimConfig c;
-  node = YAML::Clone(node);
-  take_preset<Water>(node, "water", {{"pool", Water::pool()}, {"river", Water::river()}}, c.water, source);
-  take_preset<AcousticSimOptions>(node, "acoustic", {{"pool", AcousticSimOptions{}}, {"river", AcousticSimOptions::river()}},
-                                  c.acoustic, source);
+  take_presets(c, node, source);
   config::load_into(c, node, source);
   return c;
 }
 
 SimConfig SimConfig::load(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node node = config::load_file(path);
-  config::apply_overrides(node, overrides);
-  return from_yaml(node, path);
+  // A preset chosen on the command line replaces the file's before anything else applies.
+  std::vector<std::string> rest;
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (key == "water.preset" || key == "acoustic.preset")
+      config::apply_override(node, o);
+    else
+      rest.push_back(o);
+  }
+  SimConfig c;
+  take_presets(c, node, path);
+  config::load_with_overrides(c, node, path, rest);
+  return c;
 }
 
 YAML::Node SimConfig::to_yaml() const { return config::to_yaml(*this); }

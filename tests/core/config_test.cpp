@@ -184,6 +184,40 @@ TEST(Config, MalformedOverridesAreRejected) {
   }
 }
 
+TEST(Config, OverridesApplyOnTopOfResolvedDefaults) {
+  // The file never lists `stages`; the defaults do, and an override can reach into them.
+  Outer defaults;
+  defaults.stages = {Inner{}, Inner{}};
+  Outer o = defaults;
+  config::load_with_overrides(o, config::load_string("count: 2\n", "f.yaml"), "f.yaml",
+                              {"stages[1].gain=4", "inner.taps=[9]"});
+  EXPECT_EQ(o.count, 2);
+  EXPECT_DOUBLE_EQ(o.stages[1].gain, 4.0);
+  EXPECT_EQ(o.inner.taps, std::vector<int>{9});
+
+  // Problems from the file and from the overrides come together, each named by its origin.
+  Outer bad = defaults;
+  try {
+    config::load_with_overrides(bad, config::load_string("count: -1\ninner: {gian: 1}\n", "f.yaml"), "f.yaml",
+                                {"stages[0].gain=-3", "label.x=1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(any_contains(e.problems(), "--set label.x=1")) << e.what();  // malformed: walks through a scalar
+  }
+  try {
+    config::load_with_overrides(bad, config::load_string("count: -1\ninner: {gian: 1}\n", "f.yaml"), "f.yaml",
+                                {"stages[0].gain=-3", "stages[1].bogus=1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    const auto& p = e.problems();
+    EXPECT_EQ(p.size(), 4u) << e.what();
+    EXPECT_TRUE(any_contains(p, "f.yaml:2:9: inner.gian: unknown key (did you mean 'gain'?)")) << e.what();
+    EXPECT_TRUE(any_contains(p, "--set: stages[1].bogus: unknown key")) << e.what();
+    EXPECT_TRUE(any_contains(p, "f.yaml:1:8: count: must be >= 0")) << e.what();
+    EXPECT_TRUE(any_contains(p, "--set stages[0].gain=-3: stages[0].gain: must be > 0")) << e.what();
+  }
+}
+
 TEST(Config, WriteThenReadIsTheIdentity) {
   Outer o;
   o.count = 11;

@@ -301,14 +301,28 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& assignmen
 YAML::Node find(const YAML::Node& root, const std::string& path);
 
 /// Reads a T from `node` (a mapping; absent keys keep T's defaults), rejecting unknown keys and
-/// wrong types, then runs T::validate() when T has one. Throws ConfigError listing every
-/// problem, each with "file:line:col: key.path: message".
+/// wrong types, and runs T::validate() when T has one. Throws ConfigError listing every problem
+/// of both kinds at once, each "file:line:col: key.path: message".
 template <class T>
 T load(const YAML::Node& node, const std::string& source, const std::string& path = "");
 
 /// Same, into an existing value (its current fields are the defaults).
 template <class T>
 void load_into(T& value, const YAML::Node& node, const std::string& source, const std::string& path = "");
+
+/// Loads a file's node into `value`, then applies `overrides` ("dotted.key=value") on top of the
+/// resolved values, so an override can name any key, an element of a default list included
+/// (`--set rig.rangers[0].yaw_deg=-12` with a file that never lists the rangers), and validates
+/// once. Every problem is reported at once, located in the file or named by its `--set`.
+template <class T>
+void load_with_overrides(T& value, const YAML::Node& file_node, const std::string& source,
+                         const std::vector<std::string>& overrides);
+
+/// Parses `node` into `value` without validating, appending every parse problem (unknown key,
+/// wrong type) to `problems`. The building block of the loaders above.
+template <class T>
+void read_into(T& value, const YAML::Node& node, const std::string& source, const std::string& path,
+               std::vector<std::string>& problems);
 
 /// The YAML form of an options struct.
 template <class T>
@@ -318,23 +332,57 @@ YAML::Node to_yaml(const T& value) {
 /// YAML text of a node (block style), for printing what was loaded and for writing files.
 std::string dump(const YAML::Node& node);
 
-/// Throws ConfigError for `problems` (a no-op when empty), with locations looked up in `root`.
+/// Formats validation problems, each located in `root` (file:line:col of its key) or, when its
+/// key was set by one of `overrides`, named by that override.
+std::vector<std::string> locate_problems(const std::vector<Problem>& problems, const YAML::Node& root,
+                                         const std::string& source, const std::string& path = "",
+                                         const std::vector<std::string>& overrides = {});
+/// Throws ConfigError for `problems` (a no-op when empty), located as locate_problems does.
 void throw_if_problems(const std::vector<Problem>& problems, const YAML::Node& root,
                        const std::string& source, const std::string& path = "");
 
 template <class T>
-void load_into(T& value, const YAML::Node& node, const std::string& source, const std::string& path) {
-  auto problems = std::make_shared<std::vector<std::string>>();
+void read_into(T& value, const YAML::Node& node, const std::string& source, const std::string& path,
+               std::vector<std::string>& problems) {
+  auto shared = std::make_shared<std::vector<std::string>>();
   YAML::Node root = node.IsDefined() && !node.IsNull() ? node : YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) {
-    throw ConfigError({location(source, root) + ": " + (path.empty() ? std::string("document") : path) +
-                       ": expected a mapping, got " + detail::describe_node(root)});
+    problems.push_back(location(source, root) + ": " + (path.empty() ? std::string("document") : path) +
+                       ": expected a mapping, got " + detail::describe_node(root));
+    return;
   }
-  Reader reader(root, source, path, problems);
+  Reader reader(root, source, path, shared);
   value.fields(reader);
   reader.finish();
-  if (!problems->empty()) throw ConfigError(*problems);
-  if constexpr (detail::has_validate<T>::value) throw_if_problems(value.validate(), root, source, path);
+  problems.insert(problems.end(), shared->begin(), shared->end());
+}
+
+template <class T>
+void load_into(T& value, const YAML::Node& node, const std::string& source, const std::string& path) {
+  std::vector<std::string> problems;
+  read_into(value, node, source, path, problems);
+  if constexpr (detail::has_validate<T>::value) {
+    const auto invalid = locate_problems(value.validate(), node, source, path);
+    problems.insert(problems.end(), invalid.begin(), invalid.end());
+  }
+  if (!problems.empty()) throw ConfigError(problems);
+}
+
+template <class T>
+void load_with_overrides(T& value, const YAML::Node& file_node, const std::string& source,
+                         const std::vector<std::string>& overrides) {
+  std::vector<std::string> problems;
+  read_into(value, file_node, source, "", problems);
+  if (!overrides.empty()) {
+    YAML::Node resolved = to_yaml(value);
+    apply_overrides(resolved, overrides);  // malformed assignments throw here
+    read_into(value, resolved, "--set", "", problems);
+  }
+  if constexpr (detail::has_validate<T>::value) {
+    const auto invalid = locate_problems(value.validate(), file_node, source, "", overrides);
+    problems.insert(problems.end(), invalid.begin(), invalid.end());
+  }
+  if (!problems.empty()) throw ConfigError(problems);
 }
 
 template <class T>
