@@ -45,7 +45,8 @@ int simulate(const SimulateArgs& a) {
   for (const auto& o : a.overrides) spdlog::info("  --set {}", o);
   spdlog::debug("resolved config:\n{}", config::dump(resolved));
 
-  const fs::path out(a.out);
+  fs::path out = fs::path(a.out).lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();  // "data/quick/" names "data/quick"
   if (fs::exists(out) && !fs::is_empty(out) && !a.overwrite)
     throw DataError(a.out + ": exists and is not empty (use --overwrite to replace it once the new dataset is complete)");
   // Write beside the target and swap at the end, so an existing dataset survives a failure.
@@ -75,7 +76,7 @@ int simulate(const SimulateArgs& a) {
   if (fs::exists(out)) fs::rename(out, old);
   fs::rename(staging, out);
   fs::remove_all(old, ec);
-  spdlog::info("wrote {} cases to {}", simulator.cases().size(), a.out);
+  spdlog::info("wrote {} cases to {}", simulator.cases().size(), out.string());
   return kOk;
 }
 
