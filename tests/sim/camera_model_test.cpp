@@ -2,7 +2,6 @@
 // determinism, stereo geometry, options validation.
 #include "trifuse/sim/camera_model.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -289,30 +288,5 @@ TEST(CameraModel, DISABLED_WriteSampleImages) {
 }
 
 // Reports ms per stereo pair (not a timed assertion; see benchmarks for targets).
-TEST(CameraModel, DISABLED_TimingReport) {
-  const SensorRig rig = SensorRig::paper_default();
-  for (auto [w, h] : {std::pair{320, 240}, std::pair{640, 480}})
-    for (double y : {0.9, 1.9, 2.9}) {
-      CameraSimOptions opt;
-      opt.width_px = w;
-      opt.height_px = h;
-      TargetPose pose;
-      pose.y_m = y;
-      const Scene scene(PoolGeometry{}, TargetGeometry{}, pose);
-      StereoCameraModel model(opt, Water::pool(), rig.camera, 1);
-      Rng rng(1);
-      const auto thr = Propulsion{}.thrusters(Direction::kStraight);
-      const auto t0 = std::chrono::steady_clock::now();
-      model.render(scene, rig.T_world_head_iso(), 30.0, thr, rng);
-      const auto t1 = std::chrono::steady_clock::now();
-      const int frames = 40;
-      for (int i = 1; i <= frames; ++i) model.render(scene, rig.T_world_head_iso(), 30.0 + 0.25 * i, thr, rng);
-      const auto t2 = std::chrono::steady_clock::now();
-      std::printf("%dx%d y=%.1f: first pair %.1f ms, then %.2f ms per stereo pair\n", w, h, y,
-                  std::chrono::duration<double, std::milli>(t1 - t0).count(),
-                  std::chrono::duration<double, std::milli>(t2 - t1).count() / frames);
-    }
-}
-
 }  // namespace
 }  // namespace trifuse::sim
