@@ -52,7 +52,8 @@ Scene::Scene(const PoolGeometry& pool, const TargetGeometry& target, const Targe
     discs_.push_back({c - f * 0.003, -f, 0.5 * g.propeller_diameter_m, Material::kPropeller, i});
   }
   // Frame: two vertical posts from below the hull to above the water, a bottom crossbar under
-  // the hull, an arm from each post to its thruster, and a top bar above the water.
+  // the hull (which it carries; the thrusters sit in the hull's tail), and a top bar above the
+  // water.
   const double bar = g.frame_bar_m;
   const double z_bottom = o.z() - g.hull_radius_m - bar;
   const double z_top = pool.water_depth_m + g.frame_top_above_surface_m;
@@ -65,11 +66,6 @@ Scene::Scene(const PoolGeometry& pool, const TargetGeometry& target, const Targe
     Eigen::Vector3d c = post_base + r * (side * g.frame_half_width_m);
     c.z() = 0.5 * (z_bottom + z_top);
     boxes_.push_back({c, axes, Eigen::Vector3d(0.5 * bar, 0.5 * bar, 0.5 * (z_top - z_bottom)), Material::kFrame});
-    // Arm from the post to the thruster, at thruster height.
-    const double inner = 0.5 * g.thruster_spacing_m;
-    const double outer = g.frame_half_width_m;
-    Eigen::Vector3d arm = o + f * (0.5 * g.thruster_length_m) + r * (side * 0.5 * (inner + outer));
-    boxes_.push_back({arm, axes, Eigen::Vector3d(0.5 * (outer - inner), 0.5 * bar, 0.5 * bar), Material::kFrame});
   }
   {
     Eigen::Vector3d c = post_base;

@@ -287,6 +287,5 @@ TEST(CameraModel, DISABLED_WriteSampleImages) {
   }
 }
 
-// Reports ms per stereo pair (not a timed assertion; see benchmarks for targets).
 }  // namespace
 }  // namespace trifuse::sim

@@ -112,12 +112,13 @@ TEST(RangerModel, GridCoverageMatchesRigGeometry) {
               exact, off_by_one, worse, in_2_to_4, in_none, model_2_to_4, model_none);
   std::printf("beams whose first echo is the frame: %d; prediction about the hull's middle: 2-4 %d, none %d\n", frame_only,
               hull_2_to_4, hull_none);
-  // The disc is an approximation of the body (a sphere's angular radius for a body 14.5 cm wide
-  // and 11 cm high), and the model's cone edge is soft (beam pattern and threshold): where the
-  // two disagree, the beam sits within 2.5 deg of the predicted cone's edge.
-  EXPECT_GE(exact, 38);
+  // The disc is an approximation of the body, and the model's cone edge is soft (beam pattern
+  // and threshold): a body that only grazes the cone echoes too weakly. Every location matches
+  // except where a beam sits within 1 deg of the predicted cone's edge (2 of 42 with the
+  // defaults, both 0.5 deg inside).
+  EXPECT_GE(exact, 40);
   EXPECT_EQ(worse, 0);
-  EXPECT_LE(worst_margin, 2.5);
+  EXPECT_LE(worst_margin, 1.0);
   // The rig geometry itself (no model involved): 32 locations in 2-4 beams, 6 in none.
   EXPECT_EQ(in_2_to_4, 32);
   EXPECT_EQ(in_none, 6);

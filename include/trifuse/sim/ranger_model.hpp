@@ -32,7 +32,7 @@ enum class DropoutReading { kNan, kMaxRange, kHold };
 struct AcousticSimOptions {
   // Ray sampling of the cone (deterministic golden-angle spirals on spherical caps).
   int rays_background = 160;  ///< over the whole cone (pool surfaces)
-  int rays_target = 160;      ///< concentrated on the body (hull, thrusters, propellers)
+  int rays_target = 240;      ///< concentrated on the body (hull, thrusters, propellers)
   int rays_frame = 64;        ///< on the rest of the target's bounding sphere (the frame)
   int rays_image = 24;        ///< on each mirror image (surface, floor) of the target
   // Beam and detection.
