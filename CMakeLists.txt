@@ -97,7 +97,7 @@ if(TRIFUSE_WITH_TORCH)
 endif()
 trifuse_add_layer(fusion PUBLIC_DEPS trifuse::core)
 trifuse_add_layer(eval
-  PUBLIC_DEPS trifuse::core trifuse::data trifuse::fusion
+  PUBLIC_DEPS trifuse::core trifuse::data trifuse::sim trifuse::fusion
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 add_dependencies(trifuse_data trifuse_build_info)

@@ -9,7 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "trifuse/core/config.hpp"
-#include "trifuse/data/dataset_writer.hpp"
+#include "trifuse/eval/simulated_dataset.hpp"
 #include "trifuse/sim/simulator.hpp"
 
 namespace {
@@ -21,16 +21,8 @@ using trifuse::sim::Simulator;
 double simulate_to_disk(const SimConfig& config, const fs::path& dir) {
   fs::remove_all(dir);
   const Simulator sim(config);
-  trifuse::data::DatasetHeader header;
-  header.seed = config.seed;
-  header.generator = config.to_yaml();
-  header.rig = config.rig;
-  header.rig.camera.intrinsics = config.rig.camera.intrinsics.scaled_to(config.camera.width_px, config.camera.height_px);
-  for (const auto& c : sim.cases()) header.cases.push_back(c.id);
   const auto start = std::chrono::steady_clock::now();
-  trifuse::data::DatasetWriter writer(dir.string(), header);
-  sim.run([&](const trifuse::CaseHeader& h) { return writer.begin_case(h); });
-  writer.finish();
+  trifuse::eval::simulate_dataset(sim, dir.string());
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fs::remove_all(dir);
   return s;

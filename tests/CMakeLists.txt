@@ -3,7 +3,7 @@ include(GoogleTest)
 
 trifuse_add_test_suite(core DEPS trifuse::core)
 trifuse_add_test_suite(data NEEDS_CLI DEPS trifuse::data trifuse::core opencv_imgcodecs)
-trifuse_add_test_suite(sim NEEDS_CLI DEPS trifuse::sim trifuse::data trifuse::core opencv_imgproc opencv_imgcodecs)
+trifuse_add_test_suite(sim NEEDS_CLI DEPS trifuse::eval trifuse::sim trifuse::data trifuse::core opencv_imgproc opencv_imgcodecs)
 
 # Installs the project into a temporary prefix and builds examples/consumer against it.
 add_test(NAME install.consumer_builds_against_installed_package

@@ -1,5 +1,4 @@
 // trifuse simulate: writes a tri-modal dataset from a simulator config.
-#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -9,14 +8,12 @@
 #include "progress_bar.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
-#include "trifuse/data/dataset_writer.hpp"
+#include "trifuse/eval/simulated_dataset.hpp"
 #include "trifuse/sim/simulator.hpp"
 
 namespace trifuse::cli {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 struct SimulateArgs {
   std::string config;
@@ -29,11 +26,8 @@ struct SimulateArgs {
 
 int simulate(const SimulateArgs& a) {
   const sim::SimConfig config = sim::SimConfig::load(a.config, a.overrides);
-  YAML::Node resolved = config.to_yaml();
-  // How many threads ran does not change the data; keep it out of the dataset's bytes.
-  resolved.remove("threads");
   if (a.print_config) {
-    std::cout << "# resolved from " << a.config << "\n" << config::dump(resolved) << "\n";
+    std::cout << "# resolved from " << a.config << "\n" << config::dump(eval::generator_config(config)) << "\n";
     return kOk;
   }
   if (a.out.empty()) throw ConfigError({"simulate: --out DIR is required"});
@@ -43,40 +37,12 @@ int simulate(const SimulateArgs& a) {
                config::dump(config::Writer::encode(config.variant)), config.seed, simulator.cases().size(),
                config.timeline.frames_per_case, config.camera.width_px, config.camera.height_px, config.water.name);
   for (const auto& o : a.overrides) spdlog::info("  --set {}", o);
-  spdlog::debug("resolved config:\n{}", config::dump(resolved));
+  spdlog::debug("resolved config:\n{}", config::dump(eval::generator_config(config)));
 
-  fs::path out = fs::path(a.out).lexically_normal();
-  if (out.filename().empty()) out = out.parent_path();  // "data/quick/" names "data/quick"
-  if (fs::exists(out) && !fs::is_empty(out) && !a.overwrite)
-    throw DataError(a.out + ": exists and is not empty (use --overwrite to replace it once the new dataset is complete)");
-  // Write beside the target and swap at the end, so an existing dataset survives a failure.
-  const fs::path staging = out.string() + ".partial";
-  std::error_code ec;
-  fs::remove_all(staging, ec);
-
-  data::DatasetHeader header;
-  header.seed = config.seed;
-  header.generator = resolved;
-  header.rig = config.rig;
-  header.rig.camera.intrinsics = config.rig.camera.intrinsics.scaled_to(config.camera.width_px, config.camera.height_px);
-  header.image_format = config.output.image_format == "png" ? data::ImageFormat::kPng : data::ImageFormat::kJpeg;
-  header.jpeg_quality = config.output.jpeg_quality;
-  for (const auto& c : simulator.cases()) header.cases.push_back(c.id);
-
-  {
-    data::DatasetWriter writer(staging.string(), header);
-    ProgressBar bar("simulate", simulator.cases().size());
-    simulator.run([&](const CaseHeader& h) { return writer.begin_case(h); },
-                  [&](std::size_t, std::size_t) { bar.tick(); }, a.threads);
-    bar.finish();
-    writer.finish();
-  }
-  const fs::path old = out.string() + ".old";
-  fs::remove_all(old, ec);
-  if (fs::exists(out)) fs::rename(out, old);
-  fs::rename(staging, out);
-  fs::remove_all(old, ec);
-  spdlog::info("wrote {} cases to {}", simulator.cases().size(), out.string());
+  ProgressBar bar("simulate", simulator.cases().size());
+  eval::simulate_dataset(simulator, a.out, {a.overwrite, a.threads}, [&](std::size_t, std::size_t) { bar.tick(); });
+  bar.finish();
+  spdlog::info("wrote {} cases to {}", simulator.cases().size(), a.out);
   return kOk;
 }
 

@@ -12,7 +12,7 @@
 #include "trifuse/core/config.hpp"
 #include "trifuse/data/dataset_check.hpp"
 #include "trifuse/data/dataset_reader.hpp"
-#include "trifuse/data/dataset_writer.hpp"
+#include "trifuse/eval/simulated_dataset.hpp"
 #include "trifuse/sim/simulator.hpp"
 
 namespace trifuse::sim {
@@ -38,16 +38,7 @@ SimConfig small_config(std::vector<std::string> extra = {}) {
 }
 
 void write_dataset(const SimConfig& config, const fs::path& dir, int threads) {
-  const Simulator sim(config);
-  data::DatasetHeader header;
-  header.seed = config.seed;
-  header.generator = config.to_yaml();
-  header.rig = config.rig;
-  header.image_format = config.output.image_format == "png" ? data::ImageFormat::kPng : data::ImageFormat::kJpeg;
-  for (const auto& c : sim.cases()) header.cases.push_back(c.id);
-  data::DatasetWriter writer(dir.string(), header);
-  sim.run([&](const CaseHeader& h) { return writer.begin_case(h); }, {}, threads);
-  writer.finish();
+  eval::simulate_dataset(Simulator(config), dir.string(), {false, threads});
 }
 
 std::map<std::string, std::string> read_tree(const fs::path& dir) {
