@@ -31,7 +31,7 @@ include(TrifuseLayer)
 # --- dependencies (all from Debian) ------------------------------------------
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -39,7 +39,7 @@ find_package(nlohmann_json 3 REQUIRED)
 if(TRIFUSE_BUILD_GEOMETRY)
   find_package(Ceres 2 REQUIRED)
   find_package(octomap REQUIRED)
-  find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree)
+  find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search filters segmentation features)
 endif()
 if(TRIFUSE_WITH_TORCH)
   find_package(Torch REQUIRED)
@@ -88,7 +88,8 @@ trifuse_add_layer(sim
 if(TRIFUSE_BUILD_GEOMETRY)
   trifuse_add_layer(geometry
     PUBLIC_DEPS trifuse::core
-    PRIVATE_DEPS Ceres::ceres octomap ${PCL_LIBRARIES} opencv_imgproc)
+    PRIVATE_DEPS Ceres::ceres ${OCTOMAP_LIBRARIES} ${PCL_LIBRARIES} opencv_imgproc opencv_calib3d)
+  target_include_directories(trifuse_geometry SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 endif()
 if(TRIFUSE_WITH_TORCH)
   trifuse_add_layer(learned
@@ -96,9 +97,24 @@ if(TRIFUSE_WITH_TORCH)
     PRIVATE_DEPS ${TORCH_LIBRARIES})
 endif()
 trifuse_add_layer(fusion PUBLIC_DEPS trifuse::core)
+set(TRIFUSE_EVAL_ESTIMATOR_LAYERS trifuse::fusion)
+if(TRIFUSE_BUILD_GEOMETRY)
+  list(APPEND TRIFUSE_EVAL_ESTIMATOR_LAYERS trifuse::geometry)
+endif()
 trifuse_add_layer(eval
-  PUBLIC_DEPS trifuse::core trifuse::data trifuse::sim trifuse::fusion
+  PUBLIC_DEPS trifuse::core trifuse::data trifuse::sim ${TRIFUSE_EVAL_ESTIMATOR_LAYERS}
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
+if(TRIFUSE_BUILD_GEOMETRY)
+  target_compile_definitions(trifuse_eval PRIVATE TRIFUSE_HAS_GEOMETRY=1)
+endif()
+
+# No estimator may see the simulator (docs/simulator.md): fail the build when a file under
+# src/geometry, src/learned or src/fusion (or their headers) includes trifuse/sim.
+add_custom_target(trifuse_no_sim_in_estimators ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/CheckNoSimInEstimators.cmake
+  COMMENT "" VERBATIM)
+add_dependencies(trifuse_eval trifuse_no_sim_in_estimators)
 
 add_dependencies(trifuse_data trifuse_build_info)
 add_subdirectory(src/cli)

@@ -4,6 +4,18 @@ include(GoogleTest)
 trifuse_add_test_suite(core DEPS trifuse::core)
 trifuse_add_test_suite(data NEEDS_CLI DEPS trifuse::data trifuse::core opencv_imgcodecs)
 trifuse_add_test_suite(sim NEEDS_CLI DEPS trifuse::eval trifuse::sim trifuse::data trifuse::core opencv_imgproc opencv_imgcodecs)
+if(TRIFUSE_BUILD_GEOMETRY)
+  # Geometry tests may include the layer's private headers (cost functors) from src/.
+  trifuse_add_test_suite(geometry DEPS trifuse::geometry trifuse::eval trifuse::data trifuse::core
+                         Ceres::ceres ${OCTOMAP_LIBRARIES} ${PCL_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d)
+  if(TARGET trifuse_geometry_tests)
+    target_include_directories(trifuse_geometry_tests PRIVATE "${PROJECT_SOURCE_DIR}/src" ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+  endif()
+endif()
+trifuse_add_test_suite(eval NEEDS_CLI DEPS trifuse::eval trifuse::sim trifuse::data trifuse::core nlohmann_json::nlohmann_json opencv_imgcodecs)
+if(TARGET trifuse_eval_tests)
+  target_include_directories(trifuse_eval_tests PRIVATE "${PROJECT_SOURCE_DIR}/src")
+endif()
 
 # Installs the project into a temporary prefix and builds examples/consumer against it.
 add_test(NAME install.consumer_builds_against_installed_package

@@ -28,7 +28,9 @@ struct Estimate {
   std::string invalid_reason;
 
   Eigen::Vector2d position_world_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Identity();  ///< of position_world_m
+  /// Of position_world_m. NaN until the estimator sets it: a valid estimate must carry its own
+  /// finite, symmetric positive-definite covariance (never a silent identity).
+  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
   std::array<double, 3> direction_prob = {1.0 / 3, 1.0 / 3, 1.0 / 3};  ///< P(L), P(S), P(R)
   double d = 0.5;                             ///< the paper's scalar direction, 0 (L) .. 1 (R)
   std::optional<double> heading_rad;  ///< leader heading, from +y toward -x (counter-clockwise), when known

@@ -1,0 +1,24 @@
+#include "trifuse/eval/builtin_estimators.hpp"
+
+#include <mutex>
+
+#if TRIFUSE_HAS_GEOMETRY
+#include "trifuse/geometry/geometry_estimators.hpp"
+#endif
+
+namespace trifuse::eval {
+
+void register_builtin_estimators(EstimatorRegistry& registry) {
+#if TRIFUSE_HAS_GEOMETRY
+  geometry::register_geometry_estimators(registry);
+#endif
+  (void)registry;
+}
+
+EstimatorRegistry& builtin_registry() {
+  static std::once_flag once;
+  std::call_once(once, [] { register_builtin_estimators(EstimatorRegistry::global()); });
+  return EstimatorRegistry::global();
+}
+
+}  // namespace trifuse::eval
