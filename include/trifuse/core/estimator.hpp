@@ -2,6 +2,7 @@
 // and fusion strategies over other estimators), so the harness treats them all alike.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "trifuse/core/estimate.hpp"
@@ -32,6 +33,12 @@ class Estimator {
 
   /// Learns or calibrates from training data; the default does nothing.
   virtual void fit(const LabelledSource& /*train*/) {}
+  /// The modalities fit() reads from its training observations (the harness leaves the others,
+  /// images above all, out of the training pass). Defaults to required().
+  virtual Modalities fit_modalities() const { return required(); }
+  /// An independent copy with the same options and fitted state, for another worker thread;
+  /// nullptr when the estimator cannot be copied (the harness then builds and fits a new one).
+  virtual std::unique_ptr<Estimator> clone() const { return nullptr; }
   /// Forgets any temporal state (filters, tracks) before a new sequence.
   virtual void reset() {}
 
