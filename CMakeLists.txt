@@ -90,6 +90,7 @@ if(TRIFUSE_BUILD_GEOMETRY)
     PUBLIC_DEPS trifuse::core
     PRIVATE_DEPS Ceres::ceres ${OCTOMAP_LIBRARIES} ${PCL_LIBRARIES} opencv_imgproc opencv_calib3d)
   target_include_directories(trifuse_geometry SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(trifuse_geometry PRIVATE TRIFUSE_OCTOMAP_VERSION="${octomap_VERSION}")
 endif()
 if(TRIFUSE_WITH_TORCH)
   trifuse_add_layer(learned
@@ -103,7 +104,7 @@ if(TRIFUSE_BUILD_GEOMETRY)
 endif()
 trifuse_add_layer(eval
   PUBLIC_DEPS trifuse::core trifuse::data trifuse::sim ${TRIFUSE_EVAL_ESTIMATOR_LAYERS}
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog)
 if(TRIFUSE_BUILD_GEOMETRY)
   target_compile_definitions(trifuse_eval PRIVATE TRIFUSE_HAS_GEOMETRY=1)
 endif()

@@ -1,4 +1,4 @@
-// train, bench and estimate: their layers (learned, eval, fusion) come in later issues. Until
+// train and estimate: their layers (learned, fusion) come in later issues. Until
 // then each says so and exits 2, so scripts can tell "not yet" from "failed".
 #include <spdlog/spdlog.h>
 
@@ -21,9 +21,6 @@ void add_pending(CLI::App& app, int& exit_code, const std::string& name, const s
 void add_pending_commands(CLI::App& app, int& exit_code) {
   add_pending(app, exit_code, "train",
               "Train a learned estimator on a dataset (CONFIG names the model, data and recipe).", "learned");
-  add_pending(app, exit_code, "bench",
-              "Run a benchmark experiment: fit and test every estimator of CONFIG, write metrics.json,\n"
-              "predictions.csv, report.md and figures.", "eval");
   add_pending(app, exit_code, "estimate",
               "Run one estimator over a dataset or a live stream and print its estimates.", "fusion");
 }

@@ -15,7 +15,8 @@ enum ExitCode : int { kOk = 0, kError = 1, kNotAvailable = 2 };
 void add_simulate_command(CLI::App& app, int& exit_code);
 void add_dataset_command(CLI::App& app, int& exit_code);
 void add_info_command(CLI::App& app, int& exit_code);
-/// train, bench and estimate: their layers come in later issues.
+void add_bench_command(CLI::App& app, int& exit_code);
+/// train and estimate: their layers come in later issues.
 void add_pending_commands(CLI::App& app, int& exit_code);
 
 /// Adds `--set KEY=VALUE` (repeatable) to a subcommand.

@@ -41,4 +41,28 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+void replace_directory(const std::string& staging, const std::string& target) {
+  namespace fs = std::filesystem;
+  const fs::path dst(target);
+  const fs::path old(target + ".old");
+  std::error_code ec;
+  // An earlier run that crashed between its two renames left only the old directory: restore it.
+  if (!fs::exists(dst) && fs::exists(old)) {
+    fs::rename(old, dst, ec);
+    if (ec) throw DataError(old.string() + ": cannot restore to " + target + " (" + ec.message() + ")");
+  }
+  fs::remove_all(old, ec);
+  if (fs::exists(dst)) {
+    fs::rename(dst, old, ec);
+    if (ec) throw DataError(target + ": cannot move aside to " + old.string() + " (" + ec.message() + ")");
+  }
+  fs::rename(staging, dst, ec);
+  if (ec) {
+    std::error_code ec2;
+    if (fs::exists(old)) fs::rename(old, dst, ec2);
+    throw DataError(staging + ": cannot rename to " + target + " (" + ec.message() + ")");
+  }
+  fs::remove_all(old, ec);
+}
+
 }  // namespace trifuse

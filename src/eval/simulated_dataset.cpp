@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "trifuse/core/atomic_file.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/data/dataset_writer.hpp"
 
@@ -42,11 +43,7 @@ void simulate_dataset(const sim::Simulator& simulator, const std::string& dir, c
     simulator.run([&](const CaseHeader& h) { return writer.begin_case(h); }, progress, options.threads);
     writer.finish();
   }
-  const fs::path old = out.string() + ".old";
-  fs::remove_all(old, ec);
-  if (fs::exists(out)) fs::rename(out, old);
-  fs::rename(staging, out);
-  fs::remove_all(old, ec);
+  replace_directory(staging.string(), out.string());
 }
 
 }  // namespace trifuse::eval

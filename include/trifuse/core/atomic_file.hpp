@@ -9,6 +9,13 @@ namespace trifuse {
 /// Writes `content` to `path` atomically. Throws DataError naming the path on failure.
 void write_file_atomically(const std::string& path, const std::string& content);
 
+/// Puts the complete directory `staging` in the place of `target` (which may exist): `target`
+/// is moved to `target.old`, `staging` renamed to `target`, then `target.old` removed. A crash
+/// at any point leaves either the old or the new directory in place: when `target` is missing
+/// and `target.old` exists (a crash between the two renames), the old one is restored first.
+/// Throws DataError naming the paths on failure.
+void replace_directory(const std::string& staging, const std::string& target);
+
 /// A unique temporary path beside `path` (same directory, so rename() is atomic).
 std::string temporary_path_for(const std::string& path);
 

@@ -1,0 +1,120 @@
+// ExperimentConfig: what `trifuse bench EXPERIMENT.yaml` runs: the datasets (simulated on demand
+// or on disk), the protocols that split them, the conditions that slice the results, and the
+// estimators, each built through the registry by its `type:`. See docs/benchmark.md.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "trifuse/core/problem.hpp"
+#include "trifuse/eval/visibility.hpp"
+
+namespace trifuse::eval {
+
+/// One dataset of an experiment: a simulator config to run (cached by content hash) or a
+/// directory that already holds a dataset. Relative paths are relative to the experiment file.
+struct DatasetSpec {
+  std::string simulate;          ///< configs/sim/*.yaml to simulate
+  std::vector<std::string> set;  ///< overrides for that config ("dotted.key=value")
+  std::string dir;               ///< an existing dataset directory instead
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("simulate", simulate, "simulator config to run (relative to the experiment file)");
+    v("set", set, "overrides for the simulator config, dotted.key=value");
+    v("dir", dir, "an existing dataset directory (instead of simulate)");
+  }
+};
+
+/// How a protocol splits a dataset into training and test observations.
+struct ProtocolSpec {
+  std::string type = "paper";   ///< paper | unseen_locations
+  std::string name;             ///< name in the results; default paper, paper_blocked, unseen_locations
+  std::string dataset;          ///< key of `datasets`; may be empty when there is only one
+  std::string split = "random";  ///< paper: random (the paper's) or blocked
+  double train_fraction = 0.75;  ///< paper: share of each case's frames used for training
+  double guard_s = 32.0;         ///< blocked: gap between the last training and the first test window
+  int holdout_period = 3;        ///< unseen_locations: test locations have (ix + iy) % period == phase
+  int holdout_phase = 0;
+  int max_test_frames_per_case = 0;  ///< 0: every test frame; else an even subsample (quick runs)
+
+  /// The name results carry.
+  std::string result_name() const;
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("type", type, "paper | unseen_locations");
+    v("name", name, "name in metrics.json (default from type and split)");
+    v("dataset", dataset, "which dataset of `datasets` (optional when there is one)");
+    v("split", split, "paper: random (the paper's, frames drawn per case) | blocked (one test block per case)");
+    v("train_fraction", train_fraction, "paper: share of each case's frames for training");
+    v("guard_s", guard_s, "blocked: seconds between the last training window's end and the first test window's start");
+    v("holdout_period", holdout_period, "unseen_locations: every period-th location on a diagonal pattern is held out");
+    v("holdout_phase", holdout_phase, "unseen_locations: which diagonal (0 .. period-1)");
+    v("max_test_frames_per_case", max_test_frames_per_case, "0 = all; else an even subsample of each case's test frames");
+  }
+};
+
+/// What eval may compute from the truth (never shown to an estimator).
+struct EvalOptions {
+  TargetEnvelope envelope;
+  double in_view_min = 0.5;       ///< condition `in_view`: at least this share of the envelope in the image
+  double wake_rms_ratio = 2.0;    ///< `wake`: window RMS / still-water SD at the strongest port
+  double range_noise_window_m = 0.05;  ///< CRLB: a ranger's echoes within this of their median measure its noise
+  int latency_threads = 1;        ///< threads an estimator may use inside one estimate() (informational)
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("envelope", envelope, "the target envelope beams_seeing and in_view are computed on");
+    v("in_view_min", in_view_min, "in_view condition: share of the envelope inside the left image");
+    v("wake_rms_ratio", wake_rms_ratio, "wake condition: RMS of the window over the still-water SD, strongest port");
+    v("range_noise_window_m", range_noise_window_m, "CRLB: echoes within this of a ranger's median measure its noise");
+    v("latency_threads", latency_threads, "threads an estimator may use inside one estimate()");
+  }
+};
+
+/// A whole experiment.
+struct ExperimentConfig {
+  std::string name = "experiment";
+  std::uint64_t seed = 1;       ///< every split draw comes from it
+  int threads = 0;              ///< test workers (0: every core)
+  std::string cache_dir = "out/cache";  ///< simulated datasets, by content hash (relative to the working dir)
+  std::map<std::string, DatasetSpec> datasets;
+  std::vector<ProtocolSpec> protocols;
+  /// Conditions to report (docs/benchmark.md): all, near, far, rows (one per grid y), beams>=3,
+  /// in_view, out_of_view, wake, no_wake, y<=1.9, and conjunctions with '&'.
+  std::vector<std::string> conditions = {"all", "near", "far", "rows"};
+  YAML::Node estimators = YAML::Node(YAML::NodeType::Sequence);  ///< [{type: T, name: N, ...options}]
+  EvalOptions eval;
+
+  /// The file the config was read from and the overrides applied (for paths and messages).
+  std::string source;
+  std::vector<std::string> overrides;
+
+  /// Loads `path` and applies `overrides`; ConfigError lists every problem with file:line or --set.
+  static ExperimentConfig load(const std::string& path, const std::vector<std::string>& overrides = {});
+  /// Resolves a path of the config relative to the experiment file's directory.
+  std::string resolve_path(const std::string& p) const;
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("name", name, "experiment name (metrics.json, report)");
+    v("seed", seed, "seed of every random split");
+    v("threads", threads, "test worker threads (0 = all cores)");
+    v("cache_dir", cache_dir, "where simulated datasets are cached by content hash");
+    v("datasets", datasets, "name -> {simulate: sim config, set: [overrides]} or {dir: dataset}");
+    v("protocols", protocols, "how each dataset is split into training and test");
+    v("conditions", conditions, "slices of the test set to report");
+    v("estimators", estimators, "estimators to build through the registry: [{type, name, ...options}]");
+    v("eval", eval, "what eval computes from the truth");
+  }
+};
+
+}  // namespace trifuse::eval

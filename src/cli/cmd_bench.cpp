@@ -1,0 +1,77 @@
+// trifuse bench: runs a benchmark experiment and writes its results.
+#include <iostream>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "commands.hpp"
+#include "progress_bar.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/eval/bench.hpp"
+#include "trifuse/eval/experiment_config.hpp"
+
+namespace trifuse::cli {
+
+namespace {
+
+struct BenchArgs {
+  std::string config;
+  std::string out;
+  std::string cache;
+  std::vector<std::string> overrides;
+  int threads = 0;
+  bool refresh = false;
+  bool print_config = false;
+};
+
+int bench(const BenchArgs& a) {
+  const eval::ExperimentConfig cfg = eval::ExperimentConfig::load(a.config, a.overrides);
+  if (a.print_config) {
+    std::cout << "# resolved from " << a.config << "\n" << config::dump(config::to_yaml(cfg)) << "\n";
+    return kOk;
+  }
+  const std::string out = a.out.empty() ? "out/bench/" + cfg.name : a.out;
+  spdlog::info("experiment {} ({}): {} dataset(s), {} protocol(s), {} estimator(s)", cfg.name, a.config,
+               cfg.datasets.size(), cfg.protocols.size(), cfg.estimators.size());
+  for (const auto& o : a.overrides) spdlog::info("  --set {}", o);
+
+  std::unique_ptr<ProgressBar> bar;
+  eval::BenchProgress progress;
+  progress.begin = [&](const std::string& label, std::size_t total) { bar = std::make_unique<ProgressBar>(label, total); };
+  progress.tick = [&](std::size_t n) { if (bar) bar->tick(n); };
+  progress.end = [&]() {
+    if (bar) bar->finish();
+    bar.reset();
+  };
+  eval::BenchOptions options;
+  options.threads = a.threads;
+  options.cache_dir = a.cache;
+  options.refresh = a.refresh;
+  const eval::BenchResult result = eval::run_bench(cfg, options, progress);
+  eval::write_bench_outputs(out, cfg, result);
+  std::cout << eval::comparison_table(result) << "\n";
+  std::cout << "results: " << out << "/metrics.json, " << out << "/predictions.csv, " << out << "/run.yaml\n";
+  spdlog::info("bench {} done in {:.1f} s on {} thread(s)", cfg.name, result.wall_s, result.threads);
+  return kOk;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<BenchArgs>();
+  auto* cmd = app.add_subcommand(
+      "bench",
+      "Run a benchmark experiment (configs/experiments/*.yaml): simulate or open its datasets, split them by\n"
+      "protocol, fit every estimator on the training split, run the test split on every core, and write\n"
+      "metrics.json, predictions.csv and run.yaml. Example: trifuse bench configs/experiments/geometric.yaml");
+  cmd->add_option("config", args->config, "Experiment config (YAML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", args->out, "Output directory (default out/bench/<experiment name>)");
+  cmd->add_option("--cache", args->cache, "Dataset cache directory (default: the config's cache_dir)");
+  add_set_option(*cmd, args->overrides);
+  cmd->add_option("--threads,-j", args->threads, "Test worker threads (default: config `threads`, 0 = all cores)");
+  cmd->add_flag("--refresh", args->refresh, "Simulate cached datasets anew");
+  cmd->add_flag("--print-config", args->print_config, "Print the fully resolved experiment and exit");
+  cmd->callback([&exit_code, args]() { exit_code = bench(*args); });
+}
+
+}  // namespace trifuse::cli

@@ -1,0 +1,264 @@
+#include "trifuse/eval/bench.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "trifuse/core/error.hpp"
+#include "trifuse/data/dataset_reader.hpp"
+#include "trifuse/data/dataset_source.hpp"
+#include "trifuse/eval/builtin_estimators.hpp"
+#include "trifuse/eval/case_noise.hpp"
+#include "trifuse/eval/condition.hpp"
+#include "trifuse/eval/dataset_cache.hpp"
+#include "trifuse/eval/protocol.hpp"
+#include "trifuse/eval/visibility.hpp"
+
+namespace trifuse::eval {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A dataset opened once: its reader, every case, and eval's noise measurements of each case.
+struct OpenDataset {
+  std::unique_ptr<data::DatasetReader> reader;
+  std::vector<data::CaseReader> cases;
+  std::vector<CaseNoise> noise;
+};
+
+OpenDataset open_dataset(const std::string& dir, const EvalOptions& eval) {
+  OpenDataset d;
+  d.reader = std::make_unique<data::DatasetReader>(dir);
+  const SensorRig& rig = d.reader->header().rig;
+  for (const auto& id : d.reader->case_ids()) {
+    d.cases.push_back(d.reader->open_case(id));
+    d.noise.push_back(measure_case_noise(d.cases.back(), rig.rangers.size(), rig.pressure_ports.size(),
+                                         eval.range_noise_window_m));
+  }
+  return d;
+}
+
+// A LabelledSource that reports every observation it visits to the progress callback.
+class ProgressSource : public LabelledSource {
+ public:
+  ProgressSource(const LabelledSource& inner, const BenchProgress& p) : inner_(inner), p_(p) {}
+  std::size_t size() const override { return inner_.size(); }
+  void for_each(const Visitor& visit) const override {
+    inner_.for_each([&](const Observation& o, const GroundTruth& t) {
+      visit(o, t);
+      if (p_.tick) p_.tick(1);
+    });
+  }
+
+ private:
+  const LabelledSource& inner_;
+  const BenchProgress& p_;
+};
+
+data::ObservationOptions fit_observation_options(Modalities m) {
+  data::ObservationOptions o;
+  o.camera = m.contains(Modality::kCamera);
+  o.load_images = o.camera;
+  o.acoustic = m.contains(Modality::kAcoustic);
+  o.pressure = m.contains(Modality::kPressure);
+  return o;
+}
+
+void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress) {
+  std::vector<std::string> ids;
+  std::vector<std::vector<std::size_t>> frames;
+  for (const auto& c : split.train) {
+    ids.push_back(d.cases[c.case_index].id());
+    frames.push_back(c.frames);
+  }
+  const data::DatasetSource source(*d.reader, ids, frames, fit_observation_options(e.fit_modalities()));
+  const ProgressSource counted(source, progress);
+  e.fit(counted);
+}
+
+// Every estimator of the config, fitted on `split`, once per worker.
+struct Fleet {
+  std::vector<std::vector<std::unique_ptr<Estimator>>> by_worker;  // [worker][estimator]
+  std::vector<bool> range_only;
+  std::vector<std::string> names;
+};
+
+Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const OpenDataset& d, const Split& split,
+                  int workers, const BenchProgress& progress, std::vector<FitRecord>& fits) {
+  const EstimatorRegistry& registry = builtin_registry();
+  const SensorRig& rig = d.reader->header().rig;
+  Fleet f;
+  f.by_worker.resize(static_cast<std::size_t>(workers));
+  for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
+    const std::string path = "estimators[" + std::to_string(i) + "]";
+    auto first = registry.create(cfg.estimators[i], rig, cfg.source, path);
+    FitRecord rec{first->name(), cfg.estimators[i]["type"].as<std::string>(), spec.result_name(), split.train_count()};
+    const auto t0 = Clock::now();
+    if (progress.begin) progress.begin("fit " + first->name() + " (" + spec.result_name() + ")", split.train_count());
+    fit_one(*first, d, split, progress);
+    if (progress.end) progress.end();
+    for (int w = 1; w < workers; ++w) {
+      auto copy = first->clone();
+      if (!copy) {
+        rec.cloned = false;
+        copy = registry.create(cfg.estimators[i], rig, cfg.source, path);
+        fit_one(*copy, d, split, BenchProgress{});
+      }
+      f.by_worker[static_cast<std::size_t>(w)].push_back(std::move(copy));
+    }
+    rec.fit_s = seconds_since(t0);
+    f.range_only.push_back(first->required() == Modalities(Modality::kAcoustic));
+    f.names.push_back(first->name());
+    f.by_worker[0].push_back(std::move(first));
+    fits.push_back(rec);
+  }
+  return f;
+}
+
+// Runs every estimator of `worker` on one test case, in time order, after a reset.
+std::vector<std::vector<Prediction>> run_case(std::vector<std::unique_ptr<Estimator>>& worker, const OpenDataset& d,
+                                              const CaseFrames& cf, const std::string& protocol,
+                                              const EvalOptions& eval, const BenchProgress& progress) {
+  const data::CaseReader& cr = d.cases[cf.case_index];
+  const CaseNoise& noise = d.noise[cf.case_index];
+  const SensorRig& rig = d.reader->header().rig;
+  for (auto& e : worker) e->reset();
+  std::vector<std::vector<Prediction>> out(worker.size());
+  for (std::size_t frame : cf.frames) {
+    const Observation obs = cr.observation(frame);
+    Prediction base;
+    base.protocol = protocol;
+    base.case_id = cr.id();
+    base.frame = frame;
+    base.t_s = obs.t_s;
+    base.truth = cr.truth_at(obs.t_s);
+    const std::vector<int> beams = beams_seeing(rig, eval.envelope, base.truth);
+    base.beams_seeing = static_cast<int>(beams.size());
+    base.in_view = in_view_fraction(rig, eval.envelope, base.truth);
+    base.wake_ratio = obs.pressure ? wake_rms_ratio(*obs.pressure, noise) : std::nan("");
+    if (obs.ranges) base.crlb_m = range_crlb_m(rig, base.truth, beams, *obs.ranges, noise);
+    for (std::size_t e = 0; e < worker.size(); ++e) {
+      Prediction p = base;
+      p.estimator = worker[e]->name();
+      p.estimate = worker[e]->estimate(obs);
+      p.estimate.timings.stages_ms.clear();
+      out[e].push_back(std::move(p));
+    }
+    if (progress.tick) progress.tick(1);
+  }
+  return out;
+}
+
+// The test split on `workers` threads; predictions in estimator, case, frame order.
+std::vector<Prediction> run_test(Fleet& fleet, const OpenDataset& d, const Split& split, const std::string& protocol,
+                                 const EvalOptions& eval, const BenchProgress& progress) {
+  const std::size_t n_cases = split.test.size();
+  std::vector<std::vector<std::vector<Prediction>>> by_case(n_cases);
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto work = [&](std::size_t w) {
+    try {
+      for (std::size_t i = next++; i < n_cases; i = next++)
+        by_case[i] = run_case(fleet.by_worker[w], d, split.test[i], protocol, eval, progress);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = n_cases;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t w = 1; w < fleet.by_worker.size(); ++w) threads.emplace_back(work, w);
+  work(0);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  std::vector<Prediction> out;
+  for (std::size_t e = 0; e < fleet.names.size(); ++e)
+    for (auto& c : by_case)
+      for (auto& p : c[e]) out.push_back(std::move(p));
+  return out;
+}
+
+std::vector<double> row_ys(const std::vector<Prediction>& preds) {
+  std::set<long> cm;
+  for (const auto& p : preds) cm.insert(std::lround(p.truth.y_m * 100.0));
+  std::vector<double> ys;
+  if (cm.size() > 12) return ys;  // off-grid data: no rows (docs/benchmark.md)
+  for (long v : cm) ys.push_back(static_cast<double>(v) / 100.0);
+  return ys;
+}
+
+void add_results(BenchResult& r, const std::vector<Prediction>& preds, const Fleet& fleet, const std::string& protocol,
+                 const ExperimentConfig& cfg) {
+  const ConditionThresholds th{cfg.eval.in_view_min, cfg.eval.wake_rms_ratio};
+  const auto conditions = Condition::expand(cfg.conditions, row_ys(preds), th);
+  for (std::size_t e = 0; e < fleet.names.size(); ++e) {
+    for (const auto& c : conditions) {
+      std::vector<const Prediction*> rows;
+      for (const auto& p : preds)
+        if (p.estimator == fleet.names[e] && c.matches(p.condition_input())) rows.push_back(&p);
+      r.results.push_back(compute_result(fleet.names[e], protocol, c.name(), rows, fleet.range_only[e]));
+    }
+  }
+}
+
+}  // namespace
+
+BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, const BenchProgress& progress) {
+  const auto t0 = Clock::now();
+  BenchResult result;
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  result.threads = options.threads > 0 ? options.threads : cfg.threads > 0 ? cfg.threads : static_cast<int>(hw);
+  DatasetCacheOptions cache{options.cache_dir.empty() ? cfg.cache_dir : options.cache_dir, options.refresh, result.threads};
+
+  // Build every estimator once on the paper rig before any long work, so that a bad option
+  // fails in a second, not after the simulation.
+  for (std::size_t i = 0; i < cfg.estimators.size(); ++i)
+    builtin_registry().create(cfg.estimators[i], SensorRig::paper_default(), cfg.source,
+                              "estimators[" + std::to_string(i) + "]");
+
+  std::map<std::string, OpenDataset> open;
+  for (const auto& spec : cfg.protocols) {
+    const std::string ds = spec.dataset.empty() ? cfg.datasets.begin()->first : spec.dataset;
+    if (!open.count(ds)) {
+      std::once_flag begun;
+      bool simulated = false;
+      const std::string dir = resolve_dataset(cfg, ds, cfg.datasets.at(ds), cache, [&](std::size_t, std::size_t total) {
+        std::call_once(begun, [&] {
+          simulated = true;
+          if (progress.begin) progress.begin("simulate " + ds, total);
+        });
+        if (progress.tick) progress.tick(1);
+      });
+      if (simulated && progress.end) progress.end();
+      result.dataset_dirs[ds] = dir;
+      open.emplace(ds, open_dataset(dir, cfg.eval));
+    }
+    const OpenDataset& d = open.at(ds);
+    const data::ObservationOptions obs_options;
+    const Split split = make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
+    const std::string protocol = spec.result_name();
+    spdlog::info("protocol {} on {}: {} training and {} test observations", protocol, ds, split.train_count(),
+                 split.test_count());
+    Fleet fleet = build_fleet(cfg, spec, d, split, result.threads, progress, result.fits);
+    if (progress.begin) progress.begin("test (" + protocol + ")", split.test_count());
+    std::vector<Prediction> preds = run_test(fleet, d, split, protocol, cfg.eval, progress);
+    if (progress.end) progress.end();
+    add_results(result, preds, fleet, protocol, cfg);
+    for (auto& p : preds) result.predictions.push_back(std::move(p));
+  }
+  result.wall_s = seconds_since(t0);
+  return result;
+}
+
+}  // namespace trifuse::eval

@@ -1,0 +1,106 @@
+#include "trifuse/eval/experiment_config.hpp"
+
+#include <filesystem>
+#include <set>
+
+#include "trifuse/core/config.hpp"
+#include "trifuse/eval/condition.hpp"
+
+namespace trifuse::eval {
+
+namespace fs = std::filesystem;
+
+std::vector<Problem> DatasetSpec::validate() const {
+  Problems p;
+  p.require(simulate.empty() != dir.empty(), "", "give exactly one of `simulate` (a sim config) and `dir` (a dataset)");
+  p.require(dir.empty() || set.empty(), "set", "overrides apply to `simulate` only");
+  return p.take();
+}
+
+std::string ProtocolSpec::result_name() const {
+  if (!name.empty()) return name;
+  if (type == "paper") return split == "blocked" ? "paper_blocked" : "paper";
+  return type;
+}
+
+std::vector<Problem> ProtocolSpec::validate() const {
+  Problems p;
+  p.require(type == "paper" || type == "unseen_locations", "type",
+            "unknown protocol '" + type + "' (known: paper, unseen_locations)");
+  p.require(split == "random" || split == "blocked", "split", "must be random or blocked (got '" + split + "')");
+  p.require(train_fraction > 0 && train_fraction < 1, "train_fraction",
+            "must be in (0, 1) (got " + format_number(train_fraction) + ")");
+  p.require(guard_s >= 0, "guard_s", "must be >= 0 (got " + format_number(guard_s) + ")");
+  p.require(holdout_period >= 2, "holdout_period", "must be >= 2 (got " + std::to_string(holdout_period) + ")");
+  p.require(holdout_phase >= 0 && holdout_phase < holdout_period, "holdout_phase", "must be in [0, holdout_period)");
+  p.require(max_test_frames_per_case >= 0, "max_test_frames_per_case", "must be >= 0");
+  return p.take();
+}
+
+std::vector<Problem> EvalOptions::validate() const {
+  Problems p;
+  p.nested("envelope", envelope.validate());
+  p.require(in_view_min > 0 && in_view_min <= 1, "in_view_min", "must be in (0, 1]");
+  p.require(wake_rms_ratio > 0, "wake_rms_ratio", "must be > 0");
+  p.require(range_noise_window_m > 0, "range_noise_window_m", "must be > 0");
+  p.require(latency_threads >= 1, "latency_threads", "must be >= 1");
+  return p.take();
+}
+
+std::vector<Problem> ExperimentConfig::validate() const {
+  Problems p;
+  p.require(!name.empty(), "name", "must not be empty");
+  p.require(threads >= 0, "threads", "must be >= 0 (0 = all cores)");
+  p.require(!datasets.empty(), "datasets", "name at least one dataset");
+  for (const auto& kv : datasets) p.nested("datasets." + kv.first, kv.second.validate());
+  p.require(!protocols.empty(), "protocols", "name at least one protocol");
+  std::set<std::string> protocol_names;
+  for (std::size_t i = 0; i < protocols.size(); ++i) {
+    const std::string key = "protocols[" + std::to_string(i) + "]";
+    const auto& pr = protocols[i];
+    p.nested(key, pr.validate());
+    if (pr.dataset.empty())
+      p.require(datasets.size() == 1, key + ".dataset", "name the dataset (the experiment has several)");
+    else
+      p.require(datasets.count(pr.dataset) != 0, key + ".dataset", "unknown dataset '" + pr.dataset + "'");
+    p.require(protocol_names.insert(pr.result_name()).second, key + ".name",
+              "protocol name '" + pr.result_name() + "' is used twice");
+  }
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const std::string err = Condition::check(conditions[i]);
+    p.require(err.empty(), "conditions[" + std::to_string(i) + "]", err);
+  }
+  if (!estimators.IsSequence() || estimators.size() == 0) {
+    p.add("estimators", "must be a non-empty list of {type: ..., name: ...}");
+  } else {
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < estimators.size(); ++i) {
+      const std::string key = "estimators[" + std::to_string(i) + "]";
+      const YAML::Node e = estimators[i];
+      if (!e.IsMap() || !e["type"].IsDefined() || !e["type"].IsScalar()) {
+        p.add(key, "must be a mapping with a `type`");
+        continue;
+      }
+      const std::string n = e["name"].IsDefined() ? e["name"].as<std::string>() : e["type"].as<std::string>();
+      p.require(names.insert(n).second, key + ".name", "estimator name '" + n + "' is used twice");
+    }
+  }
+  p.nested("eval", eval.validate());
+  return p.take();
+}
+
+ExperimentConfig ExperimentConfig::load(const std::string& path, const std::vector<std::string>& overrides) {
+  const YAML::Node node = config::load_file(path);
+  ExperimentConfig c;
+  config::load_with_overrides(c, node, path, overrides);
+  c.source = path;
+  c.overrides = overrides;
+  return c;
+}
+
+std::string ExperimentConfig::resolve_path(const std::string& p) const {
+  if (p.empty() || fs::path(p).is_absolute() || source.empty()) return p;
+  return (fs::path(source).parent_path() / p).lexically_normal().string();
+}
+
+}  // namespace trifuse::eval

@@ -1,0 +1,103 @@
+// The harness end to end on a small simulated dataset with a simple registered estimator.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "eval_fixtures.hpp"
+#include "trifuse/core/error.hpp"
+#include "trifuse/eval/bench.hpp"
+
+namespace trifuse::eval {
+namespace {
+
+ExperimentConfig small_experiment(const std::string& dir) {
+  testing::register_test_estimator();
+  const std::string yaml = "name: small\nseed: 3\nthreads: 2\ndatasets:\n  small:\n    dir: " + testing::small_dataset_dir() +
+                           "\nprotocols:\n  - type: paper\n  - type: unseen_locations\n"
+                           "conditions: [all, near, far, rows, \"beams>=3\", in_view]\n"
+                           "estimators:\n  - type: test_echo_centroid\n    name: centroid\n"
+                           "  - type: test_echo_centroid\n    name: centroid_short\n    max_range_m: 1.0\n";
+  testing::write_text(dir + "/exp.yaml", yaml);
+  return ExperimentConfig::load(dir + "/exp.yaml");
+}
+
+TEST(Bench, RunsEveryEstimatorOnEveryProtocolAndCondition) {
+  testing::TempDir tmp;
+  const ExperimentConfig cfg = small_experiment(tmp.str());
+  const BenchResult r = run_bench(cfg);
+  // 18 cases x 4 frames: paper tests 1 frame a case, unseen 6 cases x 4 frames; 2 estimators.
+  EXPECT_EQ(r.predictions.size(), 2u * (18u + 24u));
+  // Conditions: all, near, far, y070, y190, beams>=3, in_view.
+  EXPECT_EQ(r.results.size(), 2u * 2u * 7u);
+  ASSERT_EQ(r.fits.size(), 4u);
+  EXPECT_EQ(r.fits[0].train_observations, 54u);
+  EXPECT_TRUE(r.fits[0].cloned);
+  for (const auto& row : r.results) {
+    if (row.condition != "all") continue;
+    EXPECT_GT(row.n, 0u);
+    EXPECT_TRUE(row.crlb_m.has_value()) << "an acoustic-only estimator gets the bound";
+  }
+  // The short-range variant hears nothing beyond 1 m: invalid on the far row.
+  for (const auto& row : r.results)
+    if (row.estimator == "centroid_short" && row.condition == "far") EXPECT_DOUBLE_EQ(row.valid_fraction, 0.0);
+}
+
+TEST(Bench, WritesTheContractFilesAndTheSameSplitTwice) {
+  testing::TempDir tmp;
+  const ExperimentConfig cfg = small_experiment(tmp.str());
+  const BenchResult a = run_bench(cfg);
+  write_bench_outputs(tmp.sub("out"), cfg, a);
+  const auto j = nlohmann::json::parse(testing::read_text(tmp.sub("out/metrics.json")));
+  EXPECT_EQ(j["schema"], "trifuse.metrics/1");
+  EXPECT_EQ(j["results"].size(), a.results.size());
+  const std::string csv = testing::read_text(tmp.sub("out/predictions.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), kPredictionsHeader);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), a.predictions.size() + 1);
+  const std::string run = testing::read_text(tmp.sub("out/run.yaml"));
+  for (const char* k : {"git_revision", "libraries:", "machine:", "seed: 3", "fits:"})
+    EXPECT_NE(run.find(k), std::string::npos) << k;
+  EXPECT_FALSE(std::filesystem::exists(tmp.sub("out.partial")));
+  // Same config and seed: the same predictions (latency aside, which is a measurement).
+  const BenchResult b = run_bench(cfg);
+  ASSERT_EQ(a.predictions.size(), b.predictions.size());
+  for (std::size_t i = 0; i < a.predictions.size(); ++i) {
+    Prediction pa = a.predictions[i], pb = b.predictions[i];
+    pa.estimate.timings.total_ms = pb.estimate.timings.total_ms = 0.0;
+    EXPECT_EQ(prediction_csv_row(pa), prediction_csv_row(pb));
+  }
+  // A second write replaces the first only once complete.
+  write_bench_outputs(tmp.sub("out"), cfg, b);
+  EXPECT_TRUE(std::filesystem::exists(tmp.sub("out/metrics.json")));
+  EXPECT_FALSE(std::filesystem::exists(tmp.sub("out.old")));
+}
+
+TEST(Bench, BadEstimatorOptionsFailBeforeAnyWork) {
+  testing::TempDir tmp;
+  ExperimentConfig cfg = small_experiment(tmp.str());
+  cfg.estimators[1]["max_range_mm"] = 3;
+  try {
+    run_bench(cfg);
+    FAIL() << "an unknown key must be rejected";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_range_mm"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Bench, ConfigProblemsAreListedTogether) {
+  testing::TempDir tmp;
+  testing::write_text(tmp.sub("bad.yaml"),
+                      "name: bad\ndatasets:\n  a: {simulate: x.yaml, dir: y}\nprotocols:\n  - type: papr\n"
+                      "    dataset: nope\nconditions: [nearby]\nestimators: []\n");
+  try {
+    ExperimentConfig::load(tmp.sub("bad.yaml"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string all = e.what();
+    for (const char* k : {"datasets.a", "protocols[0].type", "protocols[0].dataset", "conditions[0]", "estimators"})
+      EXPECT_NE(all.find(k), std::string::npos) << k << " in " << all;
+    EXPECT_NE(all.find("bad.yaml:"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace trifuse::eval
