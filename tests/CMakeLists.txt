@@ -15,6 +15,9 @@ endif()
 trifuse_add_test_suite(eval NEEDS_CLI DEPS trifuse::eval trifuse::sim trifuse::data trifuse::core nlohmann_json::nlohmann_json opencv_imgcodecs)
 if(TARGET trifuse_eval_tests)
   target_include_directories(trifuse_eval_tests PRIVATE "${PROJECT_SOURCE_DIR}/src")
+  if(TRIFUSE_BUILD_GEOMETRY)
+    target_compile_definitions(trifuse_eval_tests PRIVATE TRIFUSE_HAS_GEOMETRY=1)
+  endif()
 endif()
 
 # Installs the project into a temporary prefix and builds examples/consumer against it.

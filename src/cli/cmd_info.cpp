@@ -8,6 +8,7 @@
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/estimator_registry.hpp"
 #include "trifuse/core/sensor_rig.hpp"
+#include "trifuse/eval/builtin_estimators.hpp"
 
 namespace trifuse::cli {
 
@@ -28,10 +29,11 @@ void add_info_command(CLI::App& app, int& exit_code) {
               << "  layers:     core data sim fusion eval" << (build_info::kWithGeometry ? " geometry" : "")
               << (build_info::kWithTorch ? " learned" : "") << "\n"
               << "  simulator:  variants paper, field, offgrid, faults, trajectory\n";
-    const auto types = EstimatorRegistry::global().types();
-    std::cout << "  estimators: " << (types.empty() ? "none registered yet (they come with the geometry and learned layers)" : "")
+    const EstimatorRegistry& registry = eval::builtin_registry();
+    const auto types = registry.types();
+    std::cout << "  estimators: " << (types.empty() ? "none in this build" : "")
               << "\n";
-    for (const auto& t : types) std::cout << "    " << t << ": " << EstimatorRegistry::global().description(t) << "\n";
+    for (const auto& t : types) std::cout << "    " << t << ": " << registry.description(t) << "\n";
     exit_code = kOk;
   });
 }
