@@ -55,6 +55,7 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
   spec.source = source;
   spec.path = path;
   spec.rig = &rig;
+  spec.registry = this;
   return it->second.factory(spec);
 }
 

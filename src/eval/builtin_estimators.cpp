@@ -2,6 +2,8 @@
 
 #include <mutex>
 
+#include "trifuse/fusion/fusion_strategies.hpp"
+
 #if TRIFUSE_HAS_GEOMETRY
 #include "trifuse/geometry/geometry_estimators.hpp"
 #endif
@@ -12,7 +14,7 @@ void register_builtin_estimators(EstimatorRegistry& registry) {
 #if TRIFUSE_HAS_GEOMETRY
   geometry::register_geometry_estimators(registry);
 #endif
-  (void)registry;
+  fusion::register_fusion_strategies(registry);
 }
 
 EstimatorRegistry& builtin_registry() {

@@ -15,6 +15,8 @@
 
 namespace trifuse {
 
+class EstimatorRegistry;
+
 /// What a factory receives: the estimator's name and options (the node less `type` and `name`),
 /// where they came from (for error messages), and the rig it will run on.
 struct EstimatorSpec {
@@ -24,6 +26,8 @@ struct EstimatorSpec {
   std::string source;    ///< file the node came from
   std::string path;      ///< key path of the node in that file, e.g. "estimators[2]"
   const SensorRig* rig = nullptr;
+  /// The registry that is building this estimator: strategies build their members through it.
+  const EstimatorRegistry* registry = nullptr;
 };
 
 /// Maps type names to factories. Layers register their estimators explicitly

@@ -1,0 +1,56 @@
+// GatedFusion: an ordered fallback over member estimators. The first member whose modalities
+// the observation carries and whose estimate is valid (with a usable covariance) answers; a
+// camera pipeline can fall back to the rangers, then to the wake, as sensors fail.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/core/estimator_registry.hpp"
+#include "trifuse/core/problem.hpp"
+
+namespace trifuse::fusion {
+
+class Members;
+
+struct GatedFusionOptions {
+  YAML::Node members = YAML::Node(YAML::NodeType::Sequence);  ///< [{type, name, ...}], in priority order
+  bool require_covariance = true;  ///< skip a valid member whose covariance is not finite SPD
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("members", members, "member estimators in priority order: [{type: ..., name: ...}]");
+    v("require_covariance", require_covariance, "skip members whose covariance is not finite SPD");
+  }
+};
+
+class GatedFusion : public Estimator {
+ public:
+  GatedFusion(const EstimatorSpec& spec, GatedFusionOptions options);
+  ~GatedFusion() override;
+  std::string name() const override { return name_; }
+  /// None: each member checks its own; the strategy is valid when one of them is.
+  Modalities required() const override { return Modalities(); }
+  Modalities fit_modalities() const override;
+  void fit(const LabelledSource& train) override;
+  void reset() override;
+  std::unique_ptr<Estimator> clone() const override;
+
+ protected:
+  Estimate estimate_impl(const Observation& obs) override;
+
+ private:
+  GatedFusion(const GatedFusion& other, std::unique_ptr<Members> members);
+  std::string name_;
+  GatedFusionOptions options_;
+  std::unique_ptr<Members> members_;
+};
+
+void register_gated_fusion(EstimatorRegistry& registry);
+
+}  // namespace trifuse::fusion

@@ -1,0 +1,93 @@
+// KalmanFusion: a constant-velocity filter over time on top of any member estimator or fusion
+// strategy. The harness resets it at the start of every sequence. While the member is invalid
+// (data missing) the filter only predicts; each modality has a timeout, and once every modality
+// that fed the last accepted update is older than its timeout the estimate turns invalid.
+// Directions are smoothed by a forward (hidden Markov) filter with a stay probability.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/core/estimator_registry.hpp"
+#include "trifuse/core/problem.hpp"
+#include "trifuse/fusion/constant_velocity_filter.hpp"
+
+namespace trifuse::fusion {
+
+class Members;
+
+/// Per-modality timeouts [s]: how long after its last accepted update a modality keeps the
+/// filter valid by prediction alone.
+struct ModalityTimeouts {
+  double camera_s = 1.0;
+  double acoustic_s = 1.0;
+  double pressure_s = 4.0;
+  template <class V>
+  void fields(V& v) {
+    v("camera_s", camera_s, "predict-only time allowed after the last update carrying the camera");
+    v("acoustic_s", acoustic_s, "same, for the rangers");
+    v("pressure_s", pressure_s, "same, for the pressure array");
+  }
+};
+
+struct KalmanFusionOptions {
+  YAML::Node member = YAML::Node(YAML::NodeType::Map);  ///< {type, name, ...}: the estimator filtered
+  double accel_sd_mps2 = 0.05;           ///< white-acceleration process noise per axis
+  double initial_velocity_sd_mps = 0.2;  ///< velocity uncertainty at (re)start
+  double gate_chi2 = 13.82;              ///< measurement gate (Mahalanobis^2, 2 dof; 99.9 %)
+  int max_rejections = 4;                ///< consecutive gated measurements before the track restarts
+  double direction_stay = 0.9;           ///< P(same action at the next step) of the direction filter
+  ModalityTimeouts timeouts;
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("member", member, "the estimator or strategy to filter: {type: ..., name: ...}");
+    v("accel_sd_mps2", accel_sd_mps2, "white-acceleration process noise [m/s^2]");
+    v("initial_velocity_sd_mps", initial_velocity_sd_mps, "velocity uncertainty at start [m/s]");
+    v("gate_chi2", gate_chi2, "innovation gate, Mahalanobis^2 (2 dof)");
+    v("max_rejections", max_rejections, "consecutive gated measurements before the track restarts");
+    v("direction_stay", direction_stay, "probability the action stays the same from one step to the next");
+    v("timeouts", timeouts, "per-modality predict-only time limits [s]");
+  }
+};
+
+class KalmanFusion : public Estimator {
+ public:
+  KalmanFusion(const EstimatorSpec& spec, KalmanFusionOptions options);
+  ~KalmanFusion() override;
+  std::string name() const override { return name_; }
+  Modalities required() const override { return Modalities(); }
+  Modalities fit_modalities() const override;
+  void fit(const LabelledSource& train) override;
+  void reset() override;
+  std::unique_ptr<Estimator> clone() const override;
+
+ protected:
+  Estimate estimate_impl(const Observation& obs) override;
+
+ private:
+  KalmanFusion(const KalmanFusion& other, std::unique_ptr<Members> member);
+  bool accept(const Observation& obs, const Estimate& m);
+  double timeout_after(Modalities m) const;
+  Estimate output(const Estimate& m) const;
+
+  std::string name_;
+  KalmanFusionOptions options_;
+  std::unique_ptr<Members> member_;
+  ConstantVelocityFilter filter_;
+  double last_t_s_ = 0.0;
+  bool started_ = false;
+  double valid_until_s_ = -1.0;  ///< time the last accepted update's modalities time out
+  int rejections_ = 0;
+  std::array<double, 3> direction_ = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+};
+
+void register_kalman_fusion(EstimatorRegistry& registry);
+
+}  // namespace trifuse::fusion

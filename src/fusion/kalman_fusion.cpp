@@ -1,0 +1,138 @@
+#include "trifuse/fusion/kalman_fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "members.hpp"
+#include "trifuse/core/config.hpp"
+
+namespace trifuse::fusion {
+
+std::vector<Problem> KalmanFusionOptions::validate() const {
+  Problems p;
+  p.require(member.IsMap() && member["type"].IsDefined(), "member", "must be a mapping {type: ...}");
+  p.require(accel_sd_mps2 > 0, "accel_sd_mps2", "must be > 0 (got " + format_number(accel_sd_mps2) + ")");
+  p.require(initial_velocity_sd_mps > 0, "initial_velocity_sd_mps", "must be > 0");
+  p.require(gate_chi2 > 0, "gate_chi2", "must be > 0");
+  p.require(max_rejections >= 1, "max_rejections", "must be >= 1");
+  p.require(direction_stay >= 1.0 / 3 && direction_stay <= 1.0, "direction_stay", "must be in [1/3, 1]");
+  p.require(timeouts.camera_s >= 0, "timeouts.camera_s", "must be >= 0");
+  p.require(timeouts.acoustic_s >= 0, "timeouts.acoustic_s", "must be >= 0");
+  p.require(timeouts.pressure_s >= 0, "timeouts.pressure_s", "must be >= 0");
+  return p.take();
+}
+
+namespace {
+ConstantVelocityFilter::Options filter_options(const KalmanFusionOptions& o) {
+  return {o.accel_sd_mps2, o.initial_velocity_sd_mps, o.gate_chi2};
+}
+}  // namespace
+
+KalmanFusion::KalmanFusion(const EstimatorSpec& spec, KalmanFusionOptions options)
+    : name_(spec.name), options_(std::move(options)),
+      member_(std::make_unique<Members>(Members::single(options_.member, spec, "member"))),
+      filter_(filter_options(options_)) {}
+
+KalmanFusion::KalmanFusion(const KalmanFusion& other, std::unique_ptr<Members> member)
+    : name_(other.name_), options_(other.options_), member_(std::move(member)), filter_(filter_options(options_)) {}
+
+KalmanFusion::~KalmanFusion() = default;
+
+Modalities KalmanFusion::fit_modalities() const { return member_->fit_modalities(); }
+void KalmanFusion::fit(const LabelledSource& train) { member_->fit(train); }
+
+void KalmanFusion::reset() {
+  member_->reset();
+  filter_.reset();
+  started_ = false;
+  valid_until_s_ = -1.0;
+  rejections_ = 0;
+  direction_ = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+}
+
+std::unique_ptr<Estimator> KalmanFusion::clone() const {
+  auto m = std::make_unique<Members>();
+  if (!member_->clone_into(*m)) return nullptr;
+  auto c = std::unique_ptr<KalmanFusion>(new KalmanFusion(*this, std::move(m)));
+  return c;
+}
+
+double KalmanFusion::timeout_after(Modalities m) const {
+  double t = 0.0;
+  if (m.contains(Modality::kCamera)) t = std::max(t, options_.timeouts.camera_s);
+  if (m.contains(Modality::kAcoustic)) t = std::max(t, options_.timeouts.acoustic_s);
+  if (m.contains(Modality::kPressure)) t = std::max(t, options_.timeouts.pressure_s);
+  return t;
+}
+
+// Feeds one valid member estimate to the filter; false when it was gated out.
+bool KalmanFusion::accept(const Observation& obs, const Estimate& m) {
+  if (!filter_.initialized()) {
+    filter_.initialize(obs.t_s, m.position_world_m, m.covariance_m2);
+  } else if (!filter_.update(m.position_world_m, m.covariance_m2)) {
+    if (++rejections_ < options_.max_rejections) return false;
+    filter_.initialize(obs.t_s, m.position_world_m, m.covariance_m2);  // the track was lost: restart
+  }
+  rejections_ = 0;
+  // The modalities that fed this update: what the observation carried of what the member reads.
+  Modalities fed;
+  const Modalities uses = member_->fit_modalities();
+  for (Modality x : {Modality::kCamera, Modality::kAcoustic, Modality::kPressure})
+    if (obs.available().contains(x) && (uses.empty() || uses.contains(x))) fed |= x;
+  valid_until_s_ = obs.t_s + timeout_after(fed);
+  // Direction: a forward filter step, the member's probabilities as the likelihood.
+  for (std::size_t k = 0; k < 3; ++k) direction_[k] *= std::max(1e-9, m.direction_prob[k]);
+  const double sum = direction_[0] + direction_[1] + direction_[2];
+  for (auto& v : direction_) v /= sum;
+  return true;
+}
+
+Estimate KalmanFusion::output(const Estimate& m) const {
+  Estimate e;
+  e.valid = true;
+  e.position_world_m = filter_.position_m();
+  e.covariance_m2 = filter_.position_covariance_m2();
+  e.direction_prob = direction_;
+  e.d = expected_d(direction_);
+  e.heading_rad = m.valid ? m.heading_rad : std::nullopt;
+  return e;
+}
+
+Estimate KalmanFusion::estimate_impl(const Observation& obs) {
+  if (!std::isfinite(obs.t_s)) return Estimate::invalid("observation time is not finite");
+  if (started_ && obs.t_s < last_t_s_) {
+    reset();
+    return Estimate::invalid("observation time went backwards; the filter restarts");
+  }
+  started_ = true;
+  last_t_s_ = obs.t_s;
+  // Direction prediction: the action may change between steps.
+  const double stay = options_.direction_stay, move = (1.0 - stay) / 2.0;
+  const auto d = direction_;
+  for (std::size_t k = 0; k < 3; ++k) direction_[k] = stay * d[k] + move * (d[(k + 1) % 3] + d[(k + 2) % 3]);
+
+  const Estimate m = member_->size() ? (*member_)[0].estimate(obs) : Estimate::invalid("no member");
+  filter_.predict(obs.t_s);
+  const bool usable = m.valid && is_spd(m.covariance_m2) && m.position_world_m.allFinite();
+  if (usable) accept(obs, m);
+  if (!filter_.initialized())
+    return Estimate::invalid("no valid measurement yet (" + (*member_)[0].name() + ": " + m.invalid_reason + ")");
+  if (obs.t_s > valid_until_s_ + 1e-9) {
+    return Estimate::invalid("timeout: no accepted update for " + format_number(obs.t_s - (valid_until_s_)) +
+                             " s past the modality timeout (" + (*member_)[0].name() + ": " +
+                             (m.valid ? std::string("gated out") : m.invalid_reason) + ")");
+  }
+  Estimate e = output(m);
+  e.timings.stages_ms.emplace_back((*member_)[0].name(), m.timings.total_ms);
+  return e;
+}
+
+void register_kalman_fusion(EstimatorRegistry& registry) {
+  registry.add("kalman", "constant-velocity Kalman filter over a member, with per-modality timeouts",
+               [](const EstimatorSpec& spec) -> std::unique_ptr<Estimator> {
+                 auto o = config::load<KalmanFusionOptions>(spec.options, spec.source, spec.path);
+                 return std::make_unique<KalmanFusion>(spec, std::move(o));
+               });
+}
+
+}  // namespace trifuse::fusion

@@ -1,0 +1,80 @@
+#include "members.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
+
+namespace trifuse::fusion {
+
+namespace {
+std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+}  // namespace
+
+Members::Members(const YAML::Node& list, const EstimatorSpec& spec, const std::string& key) {
+  const std::string where = config::location(spec.source, list) + ": " + join(spec.path, key);
+  if (!spec.registry) throw ConfigError({where + ": no registry to build members with"});
+  if (!list.IsSequence() || list.size() == 0) throw ConfigError({where + ": must be a non-empty list of {type: ...}"});
+  for (std::size_t i = 0; i < list.size(); ++i)
+    list_.push_back(spec.registry->create(list[i], *spec.rig, spec.source, join(spec.path, key) + "[" + std::to_string(i) + "]"));
+}
+
+Members Members::single(const YAML::Node& node, const EstimatorSpec& spec, const std::string& key) {
+  const std::string where = config::location(spec.source, node) + ": " + join(spec.path, key);
+  if (!spec.registry) throw ConfigError({where + ": no registry to build the member with"});
+  if (!node.IsMap()) throw ConfigError({where + ": must be a mapping {type: ...}"});
+  Members m;
+  m.list_.push_back(spec.registry->create(node, *spec.rig, spec.source, join(spec.path, key)));
+  return m;
+}
+
+Modalities Members::fit_modalities() const {
+  Modalities m;
+  for (const auto& e : list_) m |= e->fit_modalities();
+  return m;
+}
+
+void Members::fit(const LabelledSource& train) {
+  for (auto& e : list_) e->fit(train);
+}
+
+void Members::reset() {
+  for (auto& e : list_) e->reset();
+}
+
+bool Members::clone_into(Members& out) const {
+  out.list_.clear();
+  for (const auto& e : list_) {
+    auto c = e->clone();
+    if (!c) return false;
+    out.list_.push_back(std::move(c));
+  }
+  return true;
+}
+
+std::string invalid_reasons(const std::vector<std::pair<std::string, Estimate>>& results) {
+  std::string s;
+  for (const auto& [name, e] : results)
+    if (!e.valid) s += (s.empty() ? "" : "; ") + name + ": " + e.invalid_reason;
+  return s;
+}
+
+std::array<double, 3> combine_direction(const std::vector<std::array<double, 3>>& probs) {
+  std::array<double, 3> p = {1.0, 1.0, 1.0};
+  for (const auto& q : probs)
+    for (std::size_t k = 0; k < 3; ++k) p[k] *= std::isfinite(q[k]) ? std::max(q[k], 1e-12) : 1.0;
+  const double sum = p[0] + p[1] + p[2];
+  for (auto& v : p) v /= sum;
+  return p;
+}
+
+double expected_d(const std::array<double, 3>& p) { return 0.5 * p[1] + p[2]; }
+
+bool is_spd(const Eigen::Matrix2d& C) {
+  if (!C.allFinite() || std::abs(C(0, 1) - C(1, 0)) > 1e-9 * (std::abs(C(0, 0)) + std::abs(C(1, 1)))) return false;
+  return C(0, 0) > 0 && C.determinant() > 0;
+}
+
+}  // namespace trifuse::fusion

@@ -1,0 +1,53 @@
+// Members: the estimators a fusion strategy combines, built through the registry from the
+// strategy's `members:` list, fitted, cloned and asked together. Private to the fusion layer.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/core/estimator_registry.hpp"
+
+namespace trifuse::fusion {
+
+class Members {
+ public:
+  Members() = default;
+  /// Builds every node of `list` (a sequence of {type, name, ...}) through spec.registry, the
+  /// node path being `<spec.path>.<key>[i]`. Throws ConfigError when the list is empty or a
+  /// member cannot be built.
+  Members(const YAML::Node& list, const EstimatorSpec& spec, const std::string& key);
+  /// One member from a mapping node (`<spec.path>.<key>`).
+  static Members single(const YAML::Node& node, const EstimatorSpec& spec, const std::string& key);
+
+  std::size_t size() const { return list_.size(); }
+  Estimator& operator[](std::size_t i) { return *list_[i]; }
+  const Estimator& operator[](std::size_t i) const { return *list_[i]; }
+
+  /// What the members need together to be fitted.
+  Modalities fit_modalities() const;
+  void fit(const LabelledSource& train);
+  void reset();
+  /// Copies of every member; false when one cannot be cloned.
+  bool clone_into(Members& out) const;
+
+ private:
+  std::vector<std::unique_ptr<Estimator>> list_;
+};
+
+/// A one-line summary of why each invalid member was invalid: "a: no echo; b: no wake".
+std::string invalid_reasons(const std::vector<std::pair<std::string, Estimate>>& results);
+
+/// Product of direction distributions (independent evidence), renormalized; uniform when empty.
+std::array<double, 3> combine_direction(const std::vector<std::array<double, 3>>& probs);
+
+/// The paper's scalar d as the expected value of P(L) 0 + P(S) 0.5 + P(R) 1.
+double expected_d(const std::array<double, 3>& p);
+
+/// True when `C` is finite, symmetric and positive definite.
+bool is_spd(const Eigen::Matrix2d& C);
+
+}  // namespace trifuse::fusion

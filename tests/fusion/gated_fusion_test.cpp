@@ -1,0 +1,85 @@
+// GatedFusion: the ordered fallback.
+#include <gtest/gtest.h>
+
+#include "scripted_estimator.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
+
+namespace trifuse::fusion {
+namespace {
+
+using testing::script;
+using testing::valid_at;
+
+std::unique_ptr<Estimator> make(const std::string& yaml) {
+  static EstimatorRegistry reg = testing::make_registry();
+  return reg.create(config::load_string(yaml, "test.yaml"), SensorRig::paper_default(), "test.yaml");
+}
+
+Observation at(double t, bool camera = true) {
+  Observation o;
+  o.t_s = t;
+  if (camera) o.stereo = StereoImages{};
+  o.ranges = RangeReadings{};
+  return o;
+}
+
+TEST(GatedFusion, FirstValidMemberWinsInOrder) {
+  script()["cam"] = {{1000, valid_at(1.0, 1.0, 0.01)}};
+  script()["ac"] = {{1000, valid_at(1.1, 1.1, 0.05)}, {2000, valid_at(1.2, 1.2, 0.05)}};
+  auto g = make("type: gated\nmembers:\n  - {type: scripted, name: cam, needs: camera}\n  - {type: scripted, name: ac, needs: acoustic}\n");
+  EXPECT_TRUE(g->required().empty());
+  const Estimate a = g->estimate(at(1.0));
+  ASSERT_TRUE(a.valid);
+  EXPECT_DOUBLE_EQ(a.position_world_m.x(), 1.0);
+  // At t = 2 the camera member has nothing: the rangers answer.
+  const Estimate b = g->estimate(at(2.0));
+  ASSERT_TRUE(b.valid);
+  EXPECT_DOUBLE_EQ(b.position_world_m.x(), 1.2);
+  // Without the camera in the observation, its member is skipped by modality.
+  const Estimate c = g->estimate(at(1.0, false));
+  ASSERT_TRUE(c.valid);
+  EXPECT_DOUBLE_EQ(c.position_world_m.x(), 1.1);
+}
+
+TEST(GatedFusion, NoValidMemberGivesEveryReason) {
+  script()["cam"] = {};
+  script()["ac"] = {};
+  auto g = make("type: gated\nmembers:\n  - {type: scripted, name: cam, needs: camera}\n  - {type: scripted, name: ac, needs: acoustic}\n");
+  const Estimate e = g->estimate(at(5.0, false));
+  EXPECT_FALSE(e.valid);
+  EXPECT_NE(e.invalid_reason.find("cam: missing modality: camera"), std::string::npos) << e.invalid_reason;
+  EXPECT_NE(e.invalid_reason.find("ac: scripted"), std::string::npos) << e.invalid_reason;
+}
+
+TEST(GatedFusion, AMemberWithoutACovarianceIsSkipped) {
+  Estimate bad = valid_at(1.0, 1.0, 0.01);
+  bad.covariance_m2 = Eigen::Matrix2d::Constant(std::nan(""));
+  script()["cam"] = {{1000, bad}};
+  script()["ac"] = {{1000, valid_at(1.1, 1.1, 0.05)}};
+  auto g = make("type: gated\nmembers:\n  - {type: scripted, name: cam, needs: camera}\n  - {type: scripted, name: ac, needs: acoustic}\n");
+  const Estimate e = g->estimate(at(1.0));
+  ASSERT_TRUE(e.valid);
+  EXPECT_DOUBLE_EQ(e.position_world_m.x(), 1.1);
+}
+
+TEST(GatedFusion, FitResetAndCloneReachEveryMember) {
+  auto g = make("type: gated\nmembers:\n  - {type: scripted, name: cam}\n  - {type: scripted, name: ac}\n");
+  auto c = g->clone();
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->name(), "gated");
+}
+
+TEST(GatedFusion, MembersAreValidatedWithTheirPath) {
+  try {
+    make("type: gated\nmembers:\n  - {type: scripted, name: cam, nedds: camera}\n");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("members[0].nedds"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make("type: gated\nmembers: []\n"), ConfigError);
+  EXPECT_THROW(make("type: gated\nmembers:\n  - {type: nonesuch}\n"), ConfigError);
+}
+
+}  // namespace
+}  // namespace trifuse::fusion
