@@ -4,4 +4,8 @@ set_target_properties(trifuse_cli PROPERTIES OUTPUT_NAME trifuse RUNTIME_OUTPUT_
 target_link_libraries(trifuse_cli PRIVATE trifuse::core trifuse::data trifuse::sim trifuse::eval
                       CLI11::CLI11 spdlog::spdlog)
 target_compile_options(trifuse_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(trifuse_cli PRIVATE
+  TRIFUSE_INSTALLED_SCRIPTS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/trifuse/scripts"
+  TRIFUSE_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+install(PROGRAMS "${PROJECT_SOURCE_DIR}/scripts/bench_figures.py" DESTINATION ${CMAKE_INSTALL_DATADIR}/trifuse/scripts)
 install(TARGETS trifuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

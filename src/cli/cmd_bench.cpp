@@ -1,6 +1,8 @@
 // trifuse bench: runs a benchmark experiment and writes its results.
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include <spdlog/spdlog.h>
 
@@ -22,7 +24,19 @@ struct BenchArgs {
   int threads = 0;
   bool refresh = false;
   bool print_config = false;
+  bool no_figures = false;
 };
+
+// scripts/bench_figures.py: installed beside the configs, or in the source tree of this build.
+std::string figures_script() {
+  namespace fs = std::filesystem;
+  for (const char* dir : {TRIFUSE_INSTALLED_SCRIPTS_DIR, TRIFUSE_SOURCE_SCRIPTS_DIR}) {
+    const fs::path p = fs::path(dir) / "bench_figures.py";
+    if (fs::exists(p)) return p.string();
+  }
+  return "";
+}
+
 
 int bench(const BenchArgs& a) {
   const eval::ExperimentConfig cfg = eval::ExperimentConfig::load(a.config, a.overrides);
@@ -48,9 +62,15 @@ int bench(const BenchArgs& a) {
   options.cache_dir = a.cache;
   options.refresh = a.refresh;
   const eval::BenchResult result = eval::run_bench(cfg, options, progress);
-  eval::write_bench_outputs(out, cfg, result);
+  spdlog::info("writing results{}", a.no_figures ? "" : " and figures");
+  const std::string script = figures_script();
+  if (!a.no_figures && script.empty()) spdlog::warn("figures: bench_figures.py not found; report.md has no figures");
+  eval::write_bench_outputs(out, cfg, result,
+                            a.no_figures || script.empty() ? eval::FigureMaker{} : eval::script_figure_maker(script));
   std::cout << eval::comparison_table(result) << "\n";
-  std::cout << "results: " << out << "/metrics.json, " << out << "/predictions.csv, " << out << "/run.yaml\n";
+  std::cout << "results: " << out << "/metrics.json, " << out << "/predictions.csv, " << out << "/run.yaml, "
+            << out << "/figures/\n";
+  std::cout << "report: " << out << "/report.md\n";
   spdlog::info("bench {} done in {:.1f} s on {} thread(s)", cfg.name, result.wall_s, result.threads);
   return kOk;
 }
@@ -71,6 +91,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads,-j", args->threads, "Test worker threads (default: config `threads`, 0 = all cores)");
   cmd->add_flag("--refresh", args->refresh, "Simulate cached datasets anew");
   cmd->add_flag("--print-config", args->print_config, "Print the fully resolved experiment and exit");
+  cmd->add_flag("--no-figures", args->no_figures, "Skip the PNG figures (report.md and the data files only)");
   cmd->callback([&exit_code, args]() { exit_code = bench(*args); });
 }
 

@@ -1,4 +1,5 @@
 // The files of a benchmark run (metrics.json, predictions.csv, run.yaml) and its printed table.
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -7,6 +8,7 @@
 #include <opencv2/core/version.hpp>
 #include <sys/utsname.h>
 #include <unistd.h>
+#include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include "trifuse/core/atomic_file.hpp"
@@ -14,6 +16,7 @@
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/eval/bench.hpp"
+#include "trifuse/eval/report.hpp"
 
 #if TRIFUSE_HAS_GEOMETRY
 #include "trifuse/geometry/geometry_estimators.hpp"
@@ -100,7 +103,8 @@ std::string lpad(const std::string& s, std::size_t w) { return s.size() >= w ? s
 
 }  // namespace
 
-void write_bench_outputs(const std::string& dir, const ExperimentConfig& cfg, const BenchResult& r) {
+void write_bench_outputs(const std::string& dir, const ExperimentConfig& cfg, const BenchResult& r,
+                         const FigureMaker& figures) {
   fs::path out = fs::path(dir).lexically_normal();
   if (out.filename().empty()) out = out.parent_path();
   const fs::path staging = out.string() + ".partial";
@@ -111,7 +115,31 @@ void write_bench_outputs(const std::string& dir, const ExperimentConfig& cfg, co
   write_file_atomically((staging / "metrics.json").string(), metrics_json(cfg.name, r.results));
   write_file_atomically((staging / "predictions.csv").string(), predictions_csv(r.predictions));
   write_file_atomically((staging / "run.yaml").string(), run_yaml(cfg, r));
+  const std::vector<std::string> made = figures ? figures(staging.string()) : std::vector<std::string>{};
+  write_file_atomically((staging / "report.md").string(), report_markdown(cfg, r, made));
   replace_directory(staging.string(), out.string());
+}
+
+FigureMaker script_figure_maker(const std::string& script) {
+  return [script](const std::string& staging) {
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script + "' '" + staging + "' 2>&1";
+    std::vector<std::string> names;
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (!p) return names;
+    std::string out;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    const int status = ::pclose(p);
+    if (status != 0) {
+      spdlog::warn("figures: {} failed (status {}); report.md has no figures:\n{}", script, status, out);
+      return names;
+    }
+    std::istringstream lines(out);
+    for (std::string l; std::getline(lines, l);)
+      if (l.size() > 4 && l.compare(l.size() - 4, 4, ".png") == 0) names.push_back(l);
+    return names;
+  };
 }
 
 std::string comparison_table(const BenchResult& r) {

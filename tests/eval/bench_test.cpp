@@ -46,7 +46,7 @@ TEST(Bench, WritesTheContractFilesAndTheSameSplitTwice) {
   testing::TempDir tmp;
   const ExperimentConfig cfg = small_experiment(tmp.str());
   const BenchResult a = run_bench(cfg);
-  write_bench_outputs(tmp.sub("out"), cfg, a);
+  write_bench_outputs(tmp.sub("out"), cfg, a, script_figure_maker(std::string(TRIFUSE_SOURCE_DIR) + "/scripts/bench_figures.py"));
   const auto j = nlohmann::json::parse(testing::read_text(tmp.sub("out/metrics.json")));
   EXPECT_EQ(j["schema"], "trifuse.metrics/1");
   EXPECT_EQ(j["results"].size(), a.results.size());
@@ -57,6 +57,13 @@ TEST(Bench, WritesTheContractFilesAndTheSameSplitTwice) {
   for (const char* k : {"git_revision", "libraries:", "machine:", "seed: 3", "fits:"})
     EXPECT_NE(run.find(k), std::string::npos) << k;
   EXPECT_FALSE(std::filesystem::exists(tmp.sub("out.partial")));
+  // The figures and the report that links them.
+  for (const char* f : {"scatter_paper.png", "violin_d_paper.png", "confusion_paper.png", "error_vs_range_unseen_locations.png"})
+    EXPECT_GT(std::filesystem::file_size(tmp.sub(std::string("out/figures/") + f)), 1000u) << f;
+  const std::string report = testing::read_text(tmp.sub("out/report.md"));
+  for (const char* k : {"## What was run", "## The answer", "Under `paper`", "## Comparison", "Statistical results",
+                        "Turn Left", "figures/scatter_paper.png"})
+    EXPECT_NE(report.find(k), std::string::npos) << k;
   // Same config and seed: the same predictions (latency aside, which is a measurement).
   const BenchResult b = run_bench(cfg);
   ASSERT_EQ(a.predictions.size(), b.predictions.size());

@@ -51,9 +51,20 @@ struct BenchResult {
 BenchResult run_bench(const ExperimentConfig& config, const BenchOptions& options = {},
                       const BenchProgress& progress = {});
 
-/// Writes metrics.json, predictions.csv and run.yaml into `dir`, replacing an earlier run only
-/// once every file is complete (a staging directory beside it is swapped in).
-void write_bench_outputs(const std::string& dir, const ExperimentConfig& config, const BenchResult& result);
+/// Draws figures into `<staging>/figures/` from the run's files in `staging`; returns the file
+/// names it wrote (report.md links them).
+using FigureMaker = std::function<std::vector<std::string>(const std::string& staging_dir)>;
+
+/// A FigureMaker that runs `script` (scripts/bench_figures.py) with Debian's python3 (which sees
+/// python3-matplotlib) on the staging directory and takes the PNG names it prints. A failing
+/// script costs the figures (with a warning), not the run.
+FigureMaker script_figure_maker(const std::string& script);
+
+/// Writes metrics.json, predictions.csv, run.yaml, the figures (when `figures` is given) and
+/// report.md into `dir`, replacing an earlier run only once every file is complete (a staging
+/// directory beside it is swapped in).
+void write_bench_outputs(const std::string& dir, const ExperimentConfig& config, const BenchResult& result,
+                         const FigureMaker& figures = {});
 
 /// The comparison table printed at the end of a run: one block per protocol, one line per
 /// estimator, on the conditions `all`, `near` and `far` where they were computed.
