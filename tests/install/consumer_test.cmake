@@ -33,3 +33,16 @@ message(STATUS "${last_output}")
 if(NOT last_output MATCHES "4 rangers, 9 ports; ranger a1 hits the leader")
   message(FATAL_ERROR "unexpected consumer output: ${last_output}")
 endif()
+
+# examples/embed_estimator: builds the estimator of its config from the installed registry and
+# streams a small dataset simulated with the installed trifuse command.
+run("configure embed_estimator" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/embed_estimator" -B "${WORK_DIR}/embed"
+    -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+run("build embed_estimator" ${CMAKE_COMMAND} --build "${WORK_DIR}/embed")
+file(WRITE "${WORK_DIR}/small.yaml" "seed: 5\nvariant: paper\ncases:\n  grid_x_m: [1.0]\n  grid_y_m: [0.9, 1.9]\n  directions: [S]\ntimeline:\n  frames_per_case: 4\n")
+run("simulate" "${prefix}/bin/trifuse" -q simulate "${WORK_DIR}/small.yaml" --out "${WORK_DIR}/data")
+run("run embed_estimator" "${WORK_DIR}/embed/embed_estimator" "${SOURCE_DIR}/examples/embed_estimator/estimator.yaml" "${WORK_DIR}/data")
+message(STATUS "${last_output}")
+if(NOT last_output MATCHES "estimator camera_then_rangers on 2 case\\(s\\)" OR NOT last_output MATCHES "valid [1-4] of 4 observations")
+  message(FATAL_ERROR "unexpected embed_estimator output: ${last_output}")
+endif()
