@@ -93,10 +93,9 @@ struct Fleet {
   std::vector<std::string> names;
 };
 
-Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const OpenDataset& d, const Split& split,
-                  int workers, const BenchProgress& progress, std::vector<FitRecord>& fits) {
+Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const OpenDataset& d, const SensorRig& rig,
+                  const Split& split, int workers, const BenchProgress& progress, std::vector<FitRecord>& fits) {
   const EstimatorRegistry& registry = builtin_registry();
-  const SensorRig& rig = d.reader->header().rig;
   Fleet f;
   f.by_worker.resize(static_cast<std::size_t>(workers));
   for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
@@ -228,8 +227,7 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
                               "estimators[" + std::to_string(i) + "]");
 
   std::map<std::string, OpenDataset> open;
-  for (const auto& spec : cfg.protocols) {
-    const std::string ds = spec.dataset.empty() ? cfg.datasets.begin()->first : spec.dataset;
+  auto ensure_open = [&](const std::string& ds) -> const OpenDataset& {
     if (!open.count(ds)) {
       std::once_flag begun;
       bool simulated = false;
@@ -244,15 +242,23 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
       result.dataset_dirs[ds] = dir;
       open.emplace(ds, open_dataset(dir, cfg.eval));
     }
-    const OpenDataset& d = open.at(ds);
+    return open.at(ds);
+  };
+  for (const auto& spec : cfg.protocols) {
+    const std::string ds = spec.dataset.empty() ? cfg.datasets.begin()->first : spec.dataset;
+    const OpenDataset& d = ensure_open(ds);
+    const OpenDataset& t = spec.test_dataset.empty() ? d : ensure_open(spec.test_dataset);
     const data::ObservationOptions obs_options;
-    const Split split = make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
+    const Split split = spec.cross_dataset()
+                            ? make_cross_split(spec, d.cases, t.cases, cfg.seed)
+                            : make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
     const std::string protocol = spec.result_name();
-    spdlog::info("protocol {} on {}: {} training and {} test observations", protocol, ds, split.train_count(),
-                 split.test_count());
-    Fleet fleet = build_fleet(cfg, spec, d, split, result.threads, progress, result.fits);
+    spdlog::info("protocol {}: {} training observations on {}, {} test observations on {}", protocol,
+                 split.train_count(), ds, split.test_count(), spec.test_dataset.empty() ? ds : spec.test_dataset);
+    // Estimators run on the test data's rig (a cross-domain test moves the head, not the sensors).
+    Fleet fleet = build_fleet(cfg, spec, d, t.reader->header().rig, split, result.threads, progress, result.fits);
     if (progress.begin) progress.begin("test (" + protocol + ")", split.test_count());
-    std::vector<Prediction> preds = run_test(fleet, d, split, protocol, cfg.eval, progress);
+    std::vector<Prediction> preds = run_test(fleet, t, split, protocol, cfg.eval, progress);
     if (progress.end) progress.end();
     add_results(result, preds, fleet, protocol, cfg);
     for (auto& p : preds) result.predictions.push_back(std::move(p));

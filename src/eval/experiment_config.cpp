@@ -23,10 +23,17 @@ std::string ProtocolSpec::result_name() const {
   return type;
 }
 
+bool ProtocolSpec::cross_dataset() const {
+  return type == "offgrid" || type == "pool_to_river" || type == "trajectory" || type == "faults";
+}
+
 std::vector<Problem> ProtocolSpec::validate() const {
   Problems p;
-  p.require(type == "paper" || type == "unseen_locations", "type",
-            "unknown protocol '" + type + "' (known: paper, unseen_locations)");
+  const bool known = type == "paper" || type == "unseen_locations" || type == "field" || cross_dataset();
+  p.require(known, "type",
+            "unknown protocol '" + type + "' (known: paper, unseen_locations, field, offgrid, pool_to_river, trajectory, faults)");
+  p.require(!cross_dataset() || !test_dataset.empty(), "test_dataset", "protocol " + type + " needs the dataset it tests on");
+  p.require(cross_dataset() || test_dataset.empty(), "test_dataset", "only offgrid, pool_to_river, trajectory and faults test on another dataset");
   p.require(split == "random" || split == "blocked", "split", "must be random or blocked (got '" + split + "')");
   p.require(train_fraction > 0 && train_fraction < 1, "train_fraction",
             "must be in (0, 1) (got " + format_number(train_fraction) + ")");
@@ -63,6 +70,8 @@ std::vector<Problem> ExperimentConfig::validate() const {
       p.require(datasets.size() == 1, key + ".dataset", "name the dataset (the experiment has several)");
     else
       p.require(datasets.count(pr.dataset) != 0, key + ".dataset", "unknown dataset '" + pr.dataset + "'");
+    p.require(pr.test_dataset.empty() || datasets.count(pr.test_dataset) != 0, key + ".test_dataset",
+              "unknown dataset '" + pr.test_dataset + "'");
     p.require(protocol_names.insert(pr.result_name()).second, key + ".name",
               "protocol name '" + pr.result_name() + "' is used twice");
   }

@@ -103,6 +103,39 @@ Split unseen_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>
 
 }  // namespace
 
+Split make_cross_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& train_cases,
+                       const std::vector<data::CaseReader>& test_cases, std::uint64_t seed) {
+  Split s;
+  auto all_frames = [](const data::CaseReader& c) {
+    std::vector<std::size_t> f(c.frame_count());
+    std::iota(f.begin(), f.end(), std::size_t{0});
+    return f;
+  };
+  if (spec.type != "faults") {
+    for (std::size_t c = 0; c < train_cases.size(); ++c)
+      if (train_cases[c].frame_count()) s.train.push_back({c, all_frames(train_cases[c])});
+    for (std::size_t c = 0; c < test_cases.size(); ++c)
+      if (test_cases[c].frame_count())
+        s.test.push_back({c, subsample(all_frames(test_cases[c]), spec.max_test_frames_per_case)});
+    return s;
+  }
+  // faults: the paper's split on the clean data; each test side moves to its faulty twin.
+  const Split clean = random_split(spec, train_cases, seed);
+  s.train = clean.train;
+  for (const auto& t : clean.test) {
+    const std::string& id = train_cases[t.case_index].id();
+    std::size_t twin = test_cases.size();
+    for (std::size_t j = 0; j < test_cases.size(); ++j)
+      if (test_cases[j].id() == id) twin = j;
+    if (twin == test_cases.size() || test_cases[twin].frame_count() != train_cases[t.case_index].frame_count())
+      throw ConfigError({"protocol faults: test dataset has no case " + id + " with " +
+                         std::to_string(train_cases[t.case_index].frame_count()) +
+                         " frames; the faulty data must be the clean data's cases with faults injected"});
+    s.test.push_back({twin, t.frames});
+  }
+  return s;
+}
+
 std::vector<std::pair<int, int>> location_indices(const std::vector<data::CaseReader>& cases) {
   std::map<long, int> xs, ys;
   auto cm = [](double v) { return std::lround(v * 100.0); };

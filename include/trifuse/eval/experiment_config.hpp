@@ -33,9 +33,13 @@ struct DatasetSpec {
 
 /// How a protocol splits a dataset into training and test observations.
 struct ProtocolSpec {
-  std::string type = "paper";   ///< paper | unseen_locations
-  std::string name;             ///< name in the results; default paper, paper_blocked, unseen_locations
-  std::string dataset;          ///< key of `datasets`; may be empty when there is only one
+  /// paper | unseen_locations | field (the paper's split on river data) | offgrid | pool_to_river |
+  /// trajectory (fit on all of `dataset`, test on all of `test_dataset`) | faults (the paper's
+  /// split; the test frames come from `test_dataset`, the same cases with faults injected)
+  std::string type = "paper";
+  std::string name;             ///< name in the results; default paper, paper_blocked, or the type
+  std::string dataset;          ///< key of `datasets` fitted on; may be empty when there is only one
+  std::string test_dataset;     ///< cross-dataset types: key of the dataset tested on
   std::string split = "random";  ///< paper: random (the paper's) or blocked
   double train_fraction = 0.75;  ///< paper: share of each case's frames used for training
   double guard_s = 32.0;         ///< blocked: gap between the last training and the first test window
@@ -45,12 +49,15 @@ struct ProtocolSpec {
 
   /// The name results carry.
   std::string result_name() const;
+  /// True for the types that fit on one dataset and test on another.
+  bool cross_dataset() const;
   std::vector<Problem> validate() const;
   template <class V>
   void fields(V& v) {
-    v("type", type, "paper | unseen_locations");
+    v("type", type, "paper | unseen_locations | field | offgrid | pool_to_river | trajectory | faults");
     v("name", name, "name in metrics.json (default from type and split)");
-    v("dataset", dataset, "which dataset of `datasets` (optional when there is one)");
+    v("dataset", dataset, "which dataset of `datasets` is fitted on (optional when there is one)");
+    v("test_dataset", test_dataset, "offgrid, pool_to_river, trajectory, faults: the dataset tested on");
     v("split", split, "paper: random (the paper's, frames drawn per case) | blocked (one test block per case)");
     v("train_fraction", train_fraction, "paper: share of each case's frames for training");
     v("guard_s", guard_s, "blocked: seconds between the last training window's end and the first test window's start");

@@ -34,6 +34,13 @@ struct Split {
 Split make_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& cases, std::uint64_t seed,
                  double pressure_window_s);
 
+/// Cross-dataset protocols: training frames from `train_cases` (all of them, or for `faults` the
+/// paper split's training side), test frames from `test_cases` (all, or for `faults` the same
+/// split's test side of the case with the same id). Throws ConfigError when a `faults` test case
+/// has no clean twin.
+Split make_cross_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& train_cases,
+                       const std::vector<data::CaseReader>& test_cases, std::uint64_t seed);
+
 /// The grid location of every case: indices (ix, iy) into the sorted distinct x and y of the
 /// cases' truths (rounded to the centimetre). Locations with the same (ix, iy) share a side.
 std::vector<std::pair<int, int>> location_indices(const std::vector<data::CaseReader>& cases);
