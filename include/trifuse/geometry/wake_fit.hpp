@@ -1,0 +1,182 @@
+// wake_fit: localizes the leader and classifies its action from the relative-pressure window of
+// the head's pressure ports, by fitting the estimator's own turbulent-jet model of the leader's
+// two thrusters (Ceres, once per direction hypothesis L / S / R). A window whose wake does not
+// stand above the still-water noise gives an invalid estimate, not a guess.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/core/estimator_registry.hpp"
+#include "trifuse/core/problem.hpp"
+#include "trifuse/core/sensor_rig.hpp"
+
+namespace trifuse::geometry {
+
+/// The jet model's constants: starting values in the options, calibrated by fit().
+struct WakeJetConstants {
+  double spread_rate = 0.15;            ///< growth of the jet's half-velocity radius per metre
+  double core_radius_m = 0.02;          ///< half-velocity radius at the propeller plane [m]
+  double strength_m2_per_s = 0.02;      ///< centreline speed x radius at thrust scale 1 [m^2/s]
+  double turbulence_intensity = 0.2;    ///< centreline u_rms / u_c
+  double turbulence_width_ratio = 1.3;  ///< width of the turbulence profile over the mean's
+  double turbulence_growth_m = 1.0;     ///< intensity grows as I (1 + s / this) along the jet [m]
+  double side_coefficient = -0.2;       ///< port response to flow along its face (suction < 0)
+  double jet_height_m = 0.0;            ///< jet axis height above the head frame origin [m]
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("spread_rate", spread_rate, "half-velocity radius growth per metre of jet");
+    v("core_radius_m", core_radius_m, "half-velocity radius at the propeller plane [m]");
+    v("strength_m2_per_s", strength_m2_per_s, "centreline speed times radius at thrust scale 1 [m^2/s]");
+    v("turbulence_intensity", turbulence_intensity, "centreline turbulence u_rms / u_c");
+    v("turbulence_width_ratio", turbulence_width_ratio, "turbulence profile width over the mean profile's");
+    v("turbulence_growth_m", turbulence_growth_m, "the intensity grows as I (1 + s / this) along the jet [m]");
+    v("side_coefficient", side_coefficient, "port response to flow along its face");
+    v("jet_height_m", jet_height_m, "jet axis height above the head frame origin [m]");
+  }
+};
+
+/// Still-water noise of the window features: starting values, measured by fit().
+struct WakeNoise {
+  double port_mean_sd_pa = 1.5;       ///< SD of one port's window mean (drift, baseline error)
+  double ports_mean_sd_pa = 0.6;      ///< SD of the ports' average window mean
+  double still_fluct_pa = 3.0;        ///< a port's fluctuation feature in still water
+  double fluct_sd_pa = 0.35;          ///< SD of one port's fluctuation feature
+  double ports_fluct2_pa2 = 9.0;      ///< the ports' average squared fluctuation in still water
+  double ports_fluct2_sd_pa2 = 0.6;   ///< its SD
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("port_mean_sd_pa", port_mean_sd_pa, "SD of one port's window mean in still water [Pa]");
+    v("ports_mean_sd_pa", ports_mean_sd_pa, "SD of the ports' average window mean [Pa]");
+    v("still_fluct_pa", still_fluct_pa, "fluctuation feature of a port in still water [Pa]");
+    v("fluct_sd_pa", fluct_sd_pa, "SD of one port's fluctuation feature [Pa]");
+    v("ports_fluct2_pa2", ports_fluct2_pa2, "ports' average squared fluctuation in still water [Pa^2]");
+    v("ports_fluct2_sd_pa2", ports_fluct2_sd_pa2, "SD of that average [Pa^2]");
+  }
+};
+
+/// A Gaussian prior on the leader's (x, y) under one direction hypothesis: where leaders whose
+/// wake reaches the ports were found in training (fit() sets it; the default is broad).
+struct WakePositionPrior {
+  std::array<double, 2> mean_m = {1.0, 1.2};
+  std::array<double, 2> sd_m = {1.0, 1.0};
+  double correlation = 0.0;
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("mean_m", mean_m, "prior mean of the leader's world (x, y) [m]");
+    v("sd_m", sd_m, "prior SD of x and y [m]");
+    v("correlation", correlation, "correlation of x and y in the prior");
+  }
+};
+
+/// Options of wake_fit. The constants and the noise are starting values that fit() replaces
+/// with calibrated ones (unless `calibrate` is false).
+struct WakeFitOptions {
+  WakeJetConstants jet;
+  WakeNoise noise;
+  double thruster_spacing_m = 0.10;   ///< distance between the leader's two thrusters
+  double water_density_kg_m3 = 998.0;
+  double turn_heading_deg = 45.0;     ///< heading of L (+) and R (-) in the paper's cases
+  double heading_prior_sd_deg = 10.0; ///< spread of the heading about each hypothesis' heading
+  double thrust_prior_sd = 0.3;       ///< SD of the log thrust scale about 0
+  WakePositionPrior prior_left, prior_straight, prior_right;  ///< position priors per hypothesis
+  double position_prior_floor_m = 0.1;  ///< fit() never makes a prior SD narrower than this
+  std::array<double, 2> search_x_m = {0.2, 1.8};  ///< where the leader may be (world x)
+  std::array<double, 2> search_y_m = {0.6, 2.2};  ///< and world y (beyond the head)
+  int min_samples = 16;               ///< shortest usable window
+  double detection_false_alarm = 0.001;  ///< still-water probability of declaring a wake
+  double model_error_fraction = 0.15; ///< model error SD per Pa of signal (calibrated)
+  double temperature = 1.0;           ///< softmax temperature on the hypothesis costs (calibrated)
+  double covariance_scale = 1.0;      ///< factor on the Ceres covariance (calibrated)
+  int max_iterations = 40;            ///< Ceres iterations per hypothesis fit
+  int starts_per_hypothesis = 1;      ///< distinct coarse-search starts refined by Ceres
+  bool calibrate = true;              ///< fit() calibrates the constants on the training split
+  int calibration_stride = 2;         ///< fit() uses every n-th training window of a case
+
+  const WakePositionPrior& prior(int direction) const {
+    return direction == 0 ? prior_left : direction == 2 ? prior_right : prior_straight;
+  }
+  WakePositionPrior& prior(int direction) {
+    return direction == 0 ? prior_left : direction == 2 ? prior_right : prior_straight;
+  }
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("jet", jet, "jet model constants (starting values for fit)");
+    v("noise", noise, "still-water noise of the features (starting values for fit)");
+    v("thruster_spacing_m", thruster_spacing_m, "distance between the leader's thrusters [m]");
+    v("water_density_kg_m3", water_density_kg_m3, "water density [kg/m^3]");
+    v("turn_heading_deg", turn_heading_deg, "heading of a left (+) / right (-) turn [deg]");
+    v("heading_prior_sd_deg", heading_prior_sd_deg, "heading prior SD about each hypothesis [deg]");
+    v("thrust_prior_sd", thrust_prior_sd, "prior SD of the log thrust scale");
+    v("prior_left", prior_left, "position prior under L (calibrated)");
+    v("prior_straight", prior_straight, "position prior under S (calibrated)");
+    v("prior_right", prior_right, "position prior under R (calibrated)");
+    v("position_prior_floor_m", position_prior_floor_m, "smallest calibrated prior SD [m]");
+    v("search_x_m", search_x_m, "world x range the leader may occupy [m]");
+    v("search_y_m", search_y_m, "world y range the leader may occupy [m]");
+    v("min_samples", min_samples, "shortest usable pressure window [samples]");
+    v("detection_false_alarm", detection_false_alarm, "still-water probability of declaring a wake");
+    v("model_error_fraction", model_error_fraction, "model error SD per Pa of signal");
+    v("temperature", temperature, "softmax temperature on the hypothesis costs");
+    v("covariance_scale", covariance_scale, "factor on the Ceres covariance");
+    v("max_iterations", max_iterations, "Ceres iterations per hypothesis fit");
+    v("starts_per_hypothesis", starts_per_hypothesis, "coarse-search starts refined by Ceres per hypothesis");
+    v("calibrate", calibrate, "calibrate the model on the training split in fit()");
+    v("calibration_stride", calibration_stride, "fit() uses every n-th training window of a case");
+  }
+};
+
+/// What one hypothesis fit found (exposed for tests and diagnostics).
+struct WakeHypothesisFit {
+  bool ok = false;
+  double cost = 0.0;                 ///< 0.5 sum of squared residuals, priors included
+  std::array<double, 4> pose{};      ///< x [m], y [m], heading [rad], log thrust scale
+  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();  ///< unscaled Ceres covariance of x, y
+};
+
+/// The estimator. Not thread-safe; clone() gives an independent copy with the fitted state.
+class WakeFitEstimator : public Estimator {
+ public:
+  WakeFitEstimator(std::string name, WakeFitOptions options, const SensorRig& rig);
+
+  std::string name() const override { return name_; }
+  Modalities required() const override { return Modality::kPressure; }
+  Modalities fit_modalities() const override { return Modality::kPressure; }
+  std::unique_ptr<Estimator> clone() const override;
+  /// Calibrates the noise, the jet constants, the model error, the temperature and the
+  /// covariance scale on the training split (pressure only).
+  void fit(const LabelledSource& train) override;
+
+  /// The options with every calibrated value in place.
+  const WakeFitOptions& calibrated() const { return options_; }
+  /// The detection statistic of a window and its threshold (NaN when the window is unusable).
+  double detection_statistic(const PressureWindow& window) const;
+  double detection_threshold() const;
+  /// Fits one hypothesis (0 L, 1 S, 2 R) to a usable window (for tests and diagnostics).
+  WakeHypothesisFit fit_hypothesis(const PressureWindow& window, int direction) const;
+
+ protected:
+  Estimate estimate_impl(const Observation& obs) override;
+
+ private:
+  struct Geometry;
+  std::string name_;
+  WakeFitOptions options_;
+  std::shared_ptr<const Geometry> geometry_;
+};
+
+/// Registers the type `wake_fit`.
+void register_wake_fit(EstimatorRegistry& registry);
+
+}  // namespace trifuse::geometry

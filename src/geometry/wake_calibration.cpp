@@ -1,0 +1,230 @@
+// WakeFitEstimator::fit: calibrates the still-water noise, the jet constants, the model error,
+// the softmax temperature and the covariance scale on the training split.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <ceres/ceres.h>
+
+#include "wake_fit_state.hpp"
+#include "wake_solver.hpp"
+#include "trifuse/geometry/wake_fit.hpp"
+
+namespace trifuse::geometry {
+
+namespace {
+
+using wake::kConstCount;
+
+struct TrainingWindow {
+  wake::WindowFeatures features;
+  Eigen::Vector4d pose;  ///< truth x, y, heading, log thrust 0
+  int direction = 1;
+};
+
+std::vector<TrainingWindow> collect(const LabelledSource& train, std::size_t ports, const WakeFitOptions& o) {
+  std::vector<TrainingWindow> out;
+  std::map<std::string, int> seen;
+  train.for_each([&](const Observation& obs, const GroundTruth& truth) {
+    if (!obs.pressure) return;
+    if (seen[obs.source]++ % o.calibration_stride != 0) return;
+    TrainingWindow w;
+    if (!wake::window_features(*obs.pressure, ports, o.min_samples, w.features).empty()) return;
+    w.pose = {truth.x_m, truth.y_m, truth.heading_rad, 0.0};
+    w.direction = static_cast<int>(truth.direction);
+    out.push_back(std::move(w));
+  });
+  return out;
+}
+
+double truth_cost(const wake::PortGeometry& g, const std::vector<wake::FrameData>& data,
+                  const std::vector<TrainingWindow>& windows, const double* c) {
+  std::vector<double> r(2 * g.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    wake::frame_residuals(g, wake::jets_for(windows[i].direction), data[i], windows[i].pose.data(), c, r.data());
+    for (double v : r) sum += std::min(v * v, 100.0);
+  }
+  return sum;
+}
+
+std::vector<wake::FrameData> frame_data(const std::vector<TrainingWindow>& windows, const WakeFitOptions& o) {
+  std::vector<wake::FrameData> data;
+  data.reserve(windows.size());
+  for (const auto& w : windows) data.push_back(wake::frame_data(w.features, o.noise, o.model_error_fraction));
+  return data;
+}
+
+// The jet constants by robust least squares over every training window, the pose at the truth.
+std::array<double, kConstCount> calibrate_constants(const wake::PortGeometry& g,
+                                                    const std::vector<TrainingWindow>& windows,
+                                                    const WakeFitOptions& o, std::array<double, kConstCount> c) {
+  const auto data = frame_data(windows, o);
+  // The strength spans decades: start from the best of a coarse scan.
+  double best = std::numeric_limits<double>::infinity(), best_log = c[wake::kLogStrength];
+  for (double lg = -7.0; lg <= 0.0; lg += 0.25) {
+    c[wake::kLogStrength] = lg;
+    const double cost = truth_cost(g, data, windows, c.data());
+    if (cost < best) best = cost, best_log = lg;
+  }
+  c[wake::kLogStrength] = best_log;
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    auto* cost = new ceres::AutoDiffCostFunction<wake::ConstantsCost, ceres::DYNAMIC, kConstCount>(
+        new wake::ConstantsCost(&g, wake::jets_for(windows[i].direction), &data[i], windows[i].pose),
+        static_cast<int>(2 * g.size()));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), c.data());
+  }
+  const std::array<std::pair<double, double>, kConstCount> bounds = {{
+      {std::log(0.03), std::log(0.6)},   // spread
+      {std::log(0.004), std::log(0.1)},  // core radius
+      {-9.0, 1.0},                       // strength
+      {std::log(0.02), std::log(2.0)},   // turbulence
+      {-0.9, 0.9},                       // side coefficient
+      {-0.08, 0.08},                     // jet height
+      {std::log(0.6), std::log(3.0)},    // turbulence width
+      {std::log(0.05), std::log(20.0)},  // turbulence growth length
+  }};
+  for (int i = 0; i < kConstCount; ++i) {
+    c[i] = std::clamp(c[i], bounds[i].first, bounds[i].second);
+    problem.SetParameterLowerBound(c.data(), i, bounds[i].first);
+    problem.SetParameterUpperBound(c.data(), i, bounds[i].second);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 60;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  return c;
+}
+
+// Model error per Pa of signal: the residual variance at the truth beyond the still-water noise,
+// over the ports that carry a signal.
+double calibrate_model_error(const wake::PortGeometry& g, const std::vector<TrainingWindow>& windows,
+                             const WakeFitOptions& o, const double* c) {
+  const std::size_t n = g.size();
+  std::vector<double> mean(n), var(n);
+  double excess = 0.0, signal2 = 0.0;
+  for (const auto& w : windows) {
+    wake::predict(g, wake::jets_for(w.direction), w.pose.data(), c, mean.data(), var.data());
+    for (std::size_t k = 0; k < n; ++k) {
+      const double m = w.features.mean_pa[k];
+      if (m > 4.0 * o.noise.port_mean_sd_pa) {
+        const double e = m - mean[k];
+        excess += e * e - o.noise.port_mean_sd_pa * o.noise.port_mean_sd_pa;
+        signal2 += m * m;
+      }
+      const double fl = w.features.fluct_pa[k] - o.noise.still_fluct_pa;
+      if (fl > 4.0 * o.noise.fluct_sd_pa) {
+        const double pred = std::sqrt(o.noise.still_fluct_pa * o.noise.still_fluct_pa + var[k]);
+        const double e = w.features.fluct_pa[k] - pred;
+        excess += e * e - o.noise.fluct_sd_pa * o.noise.fluct_sd_pa;
+        signal2 += fl * fl;
+      }
+    }
+  }
+  if (signal2 <= 0) return o.model_error_fraction;
+  return std::clamp(std::sqrt(std::max(0.0, excess) / signal2), 0.02, 1.0);
+}
+
+struct Detected {
+  std::array<WakeHypothesisFit, 3> fits;
+  Eigen::Vector2d truth;
+  int direction;
+};
+
+// The softmax temperature that maximizes the likelihood of the true actions.
+double calibrate_temperature(const std::vector<Detected>& det, double fallback) {
+  if (det.size() < 10) return fallback;
+  double best_t = fallback, best_ll = -std::numeric_limits<double>::infinity();
+  for (double lt = std::log(0.05); lt <= std::log(200.0); lt += 0.05) {
+    double ll = 0.0;
+    for (const auto& d : det) ll += std::log(wake::combine(d.fits, std::exp(lt)).prob[d.direction] + 1e-9);
+    if (ll > best_ll) best_ll = ll, best_t = std::exp(lt);
+  }
+  return best_t;
+}
+
+// The factor that puts 95 % of the training truths inside their 95 % ellipse.
+double calibrate_covariance_scale(const std::vector<Detected>& det, double temperature, double fallback) {
+  std::vector<double> m2;
+  for (const auto& d : det) {
+    const auto s = wake::combine(d.fits, temperature);
+    if (s.best < 0) continue;
+    const Eigen::Vector2d e = d.truth - s.mean_m;
+    const double v = e.dot(s.covariance_m2.ldlt().solve(e));
+    if (std::isfinite(v)) m2.push_back(v);
+  }
+  if (m2.size() < 10) return fallback;
+  const auto q = m2.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(m2.size() - 1));
+  std::nth_element(m2.begin(), q, m2.end());
+  return std::clamp(*q / 5.991, 1e-3, 1e4);
+}
+
+// Where the training leaders of each action were when their wake was detected.
+void calibrate_priors(const std::vector<TrainingWindow>& windows, const std::vector<bool>& detected,
+                      WakeFitOptions& o) {
+  for (int h = 0; h < 3; ++h) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d sum2 = Eigen::Matrix2d::Zero();
+    int n = 0;
+    for (std::size_t i = 0; i < windows.size(); ++i) {
+      if (!detected[i] || windows[i].direction != h) continue;
+      const Eigen::Vector2d p = windows[i].pose.head<2>();
+      sum += p, sum2 += p * p.transpose(), ++n;
+    }
+    if (n < 3) continue;  // keep the broad default
+    const Eigen::Vector2d mean = sum / n;
+    const Eigen::Matrix2d cov = sum2 / n - mean * mean.transpose();
+    WakePositionPrior& prior = o.prior(h);
+    prior.mean_m = {mean.x(), mean.y()};
+    const double floor2 = o.position_prior_floor_m * o.position_prior_floor_m;
+    prior.sd_m = {std::sqrt(cov(0, 0) + floor2), std::sqrt(cov(1, 1) + floor2)};
+    prior.correlation = std::clamp(cov(0, 1) / (prior.sd_m[0] * prior.sd_m[1]), -0.95, 0.95);
+  }
+}
+
+}  // namespace
+
+void WakeFitEstimator::fit(const LabelledSource& train) {
+  if (!options_.calibrate) return;
+  const wake::PortGeometry& g = geometry_->ports;
+  const auto windows = collect(train, g.size(), options_);
+  if (windows.size() < 8) return;  // too little data: keep the options' values
+  std::vector<wake::WindowFeatures> features;
+  for (const auto& w : windows) features.push_back(w.features);
+  WakeFitOptions o = options_;
+  o.noise = wake::robust_noise(features);
+  auto c = wake::pack(o.jet);
+  for (int round = 0; round < 2; ++round) {
+    c = calibrate_constants(g, windows, o, c);
+    o.model_error_fraction = calibrate_model_error(g, windows, o, c.data());
+  }
+  o.jet = wake::unpack(c.data());
+  // Run the detector and the hypothesis fits on the training windows that pass it.
+  const double threshold = wake::detection_threshold(o.detection_false_alarm);
+  std::vector<bool> detected;
+  for (const auto& w : windows) detected.push_back(wake::detection_statistic(w.features, o.noise) >= threshold);
+  calibrate_priors(windows, detected, o);
+  std::vector<Detected> det;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    if (!detected[i]) continue;
+    const auto& w = windows[i];
+    const auto data = wake::frame_data(w.features, o.noise, o.model_error_fraction);
+    Detected d;
+    for (int h = 0; h < 3; ++h) d.fits[h] = wake::fit_hypothesis(g, data, c.data(), h, o);
+    d.truth = w.pose.head<2>();
+    d.direction = w.direction;
+    det.push_back(d);
+  }
+  o.temperature = calibrate_temperature(det, o.temperature);
+  o.covariance_scale = calibrate_covariance_scale(det, o.temperature, o.covariance_scale);
+  options_ = o;
+}
+
+}  // namespace trifuse::geometry

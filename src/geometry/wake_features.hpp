@@ -1,0 +1,42 @@
+// Features of a relative-pressure window for wake_fit, and the still-water detection test
+// (private header of the geometry layer).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "trifuse/core/observation.hpp"
+#include "trifuse/geometry/wake_fit.hpp"
+
+namespace trifuse::geometry::wake {
+
+/// Per-port summaries of one window.
+struct WindowFeatures {
+  Eigen::VectorXd mean_pa;   ///< mean of each port's relative pressure over the window
+  Eigen::VectorXd fluct_pa;  ///< RMS of consecutive differences / sqrt 2 (blind to slow drift)
+  double mean_of_ports_pa() const { return mean_pa.mean(); }
+  double fluct2_of_ports_pa2() const { return fluct_pa.array().square().mean(); }
+};
+
+/// Computes the features, or returns why the window cannot be used (wrong size, too short,
+/// NaN or infinite samples, a bad period). An empty string means `out` is filled.
+std::string window_features(const PressureWindow& window, std::size_t port_count, int min_samples,
+                            WindowFeatures& out);
+
+/// The detection statistic: squared one-sided z-scores of the ports' average mean (a wake only
+/// raises the load on ports facing it) and of their average squared fluctuation, against the
+/// still-water noise. About chi-square with between 0 and 2 degrees of freedom in still water.
+double detection_statistic(const WindowFeatures& f, const WakeNoise& noise);
+
+/// The threshold on detection_statistic whose still-water false-alarm probability is `alpha`
+/// (half-normal mixture: P = 0.25 exp(-t/2) + 0.5 erfc(sqrt(t/2))).
+double detection_threshold(double alpha);
+
+/// Still-water noise from the features of many windows, most of which carry no wake: medians
+/// and median absolute deviations, so that the minority of wake windows does not move them.
+/// Throws std::invalid_argument for fewer than 8 windows.
+WakeNoise robust_noise(const std::vector<WindowFeatures>& windows);
+
+}  // namespace trifuse::geometry::wake

@@ -1,0 +1,193 @@
+#include "trifuse/geometry/wake_fit.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+#include "wake_fit_state.hpp"
+#include "wake_solver.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
+
+namespace trifuse::geometry {
+
+namespace {
+
+void positive(Problems& p, double v, const std::string& key) {
+  p.require(std::isfinite(v) && v > 0, key, "must be > 0 (got " + format_number(v) + ")");
+}
+
+void range(Problems& p, const std::array<double, 2>& r, const std::string& key) {
+  p.require(std::isfinite(r[0]) && std::isfinite(r[1]) && r[0] < r[1], key,
+            "must be [low, high] with low < high (got [" + format_number(r[0]) + ", " + format_number(r[1]) + "])");
+}
+
+}  // namespace
+
+std::vector<Problem> WakeJetConstants::validate() const {
+  Problems p;
+  positive(p, spread_rate, "spread_rate");
+  positive(p, core_radius_m, "core_radius_m");
+  positive(p, strength_m2_per_s, "strength_m2_per_s");
+  positive(p, turbulence_intensity, "turbulence_intensity");
+  positive(p, turbulence_width_ratio, "turbulence_width_ratio");
+  positive(p, turbulence_growth_m, "turbulence_growth_m");
+  p.require(std::isfinite(side_coefficient) && side_coefficient > -1 && side_coefficient < 1, "side_coefficient",
+            "must be in (-1, 1) (got " + format_number(side_coefficient) + ")");
+  p.require(std::isfinite(jet_height_m) && std::abs(jet_height_m) < 0.5, "jet_height_m",
+            "must be in (-0.5, 0.5) m (got " + format_number(jet_height_m) + ")");
+  return p.take();
+}
+
+std::vector<Problem> WakeNoise::validate() const {
+  Problems p;
+  positive(p, port_mean_sd_pa, "port_mean_sd_pa");
+  positive(p, ports_mean_sd_pa, "ports_mean_sd_pa");
+  positive(p, still_fluct_pa, "still_fluct_pa");
+  positive(p, fluct_sd_pa, "fluct_sd_pa");
+  positive(p, ports_fluct2_pa2, "ports_fluct2_pa2");
+  positive(p, ports_fluct2_sd_pa2, "ports_fluct2_sd_pa2");
+  return p.take();
+}
+
+std::vector<Problem> WakePositionPrior::validate() const {
+  Problems p;
+  p.require(std::isfinite(mean_m[0]) && std::isfinite(mean_m[1]), "mean_m", "must be finite");
+  p.require(std::isfinite(sd_m[0]) && sd_m[0] > 0 && std::isfinite(sd_m[1]) && sd_m[1] > 0, "sd_m",
+            "must be > 0 (got [" + format_number(sd_m[0]) + ", " + format_number(sd_m[1]) + "])");
+  p.require(std::isfinite(correlation) && std::abs(correlation) < 1, "correlation",
+            "must be in (-1, 1) (got " + format_number(correlation) + ")");
+  return p.take();
+}
+
+std::vector<Problem> WakeFitOptions::validate() const {
+  Problems p;
+  p.nested("prior_left", prior_left.validate());
+  p.nested("prior_straight", prior_straight.validate());
+  p.nested("prior_right", prior_right.validate());
+  positive(p, position_prior_floor_m, "position_prior_floor_m");
+  p.nested("jet", jet.validate());
+  p.nested("noise", noise.validate());
+  positive(p, thruster_spacing_m, "thruster_spacing_m");
+  positive(p, water_density_kg_m3, "water_density_kg_m3");
+  p.require(std::isfinite(turn_heading_deg) && turn_heading_deg > 0 && turn_heading_deg < 90, "turn_heading_deg",
+            "must be in (0, 90) deg (got " + format_number(turn_heading_deg) + ")");
+  positive(p, heading_prior_sd_deg, "heading_prior_sd_deg");
+  positive(p, thrust_prior_sd, "thrust_prior_sd");
+  range(p, search_x_m, "search_x_m");
+  range(p, search_y_m, "search_y_m");
+  p.require(min_samples >= 4, "min_samples", "must be >= 4 (got " + std::to_string(min_samples) + ")");
+  p.require(std::isfinite(detection_false_alarm) && detection_false_alarm > 0 && detection_false_alarm < 0.5,
+            "detection_false_alarm", "must be in (0, 0.5) (got " + format_number(detection_false_alarm) + ")");
+  p.require(std::isfinite(model_error_fraction) && model_error_fraction >= 0, "model_error_fraction",
+            "must be >= 0 (got " + format_number(model_error_fraction) + ")");
+  positive(p, temperature, "temperature");
+  positive(p, covariance_scale, "covariance_scale");
+  p.require(max_iterations >= 1, "max_iterations", "must be >= 1 (got " + std::to_string(max_iterations) + ")");
+  p.require(starts_per_hypothesis >= 1 && starts_per_hypothesis <= 8, "starts_per_hypothesis",
+            "must be in [1, 8] (got " + std::to_string(starts_per_hypothesis) + ")");
+  p.require(calibration_stride >= 1, "calibration_stride",
+            "must be >= 1 (got " + std::to_string(calibration_stride) + ")");
+  return p.take();
+}
+
+WakeFitEstimator::WakeFitEstimator(std::string name, WakeFitOptions options, const SensorRig& rig)
+    : name_(std::move(name)), options_(std::move(options)) {
+  const auto problems = options_.validate();
+  if (!problems.empty()) {
+    std::vector<std::string> lines;
+    for (const auto& p : problems) lines.push_back(p.to_string());
+    throw ConfigError(lines);
+  }
+  if (rig.pressure_ports.empty()) throw ConfigError({"wake_fit: the rig has no pressure ports"});
+  if (rig.pressure_ports.size() > 64) throw ConfigError({"wake_fit: the rig has more than 64 pressure ports"});
+  auto g = std::make_shared<Geometry>();
+  g->ports = wake::port_geometry(rig, options_);
+  geometry_ = std::move(g);
+}
+
+std::unique_ptr<Estimator> WakeFitEstimator::clone() const { return std::make_unique<WakeFitEstimator>(*this); }
+
+double WakeFitEstimator::detection_statistic(const PressureWindow& window) const {
+  wake::WindowFeatures f;
+  if (!wake::window_features(window, geometry_->ports.size(), options_.min_samples, f).empty())
+    return std::numeric_limits<double>::quiet_NaN();
+  return wake::detection_statistic(f, options_.noise);
+}
+
+double WakeFitEstimator::detection_threshold() const {
+  return wake::detection_threshold(options_.detection_false_alarm);
+}
+
+WakeHypothesisFit WakeFitEstimator::fit_hypothesis(const PressureWindow& window, int direction) const {
+  wake::WindowFeatures f;
+  if (!wake::window_features(window, geometry_->ports.size(), options_.min_samples, f).empty()) return {};
+  const auto data = wake::frame_data(f, options_.noise, options_.model_error_fraction);
+  const auto c = wake::pack(options_.jet);
+  return wake::fit_hypothesis(geometry_->ports, data, c.data(), direction, options_);
+}
+
+namespace {
+
+bool symmetric_positive_definite(const Eigen::Matrix2d& m) {
+  if (!m.allFinite() || std::abs(m(0, 1) - m(1, 0)) > 1e-12 * (1 + m.cwiseAbs().maxCoeff())) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(m);
+  return es.eigenvalues().minCoeff() > 0;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+Estimate WakeFitEstimator::estimate_impl(const Observation& obs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  wake::WindowFeatures f;
+  const std::string why = wake::window_features(*obs.pressure, geometry_->ports.size(), options_.min_samples, f);
+  if (!why.empty()) return Estimate::invalid(why);
+  const double stat = wake::detection_statistic(f, options_.noise);
+  const double threshold = detection_threshold();
+  if (!(stat >= threshold)) {
+    std::ostringstream s;
+    s.precision(3);
+    s << "no wake above the still-water noise (detection " << stat << " < " << threshold << ")";
+    return Estimate::invalid(s.str());
+  }
+  const auto t_detect = ms_since(t0);
+  const auto data = wake::frame_data(f, options_.noise, options_.model_error_fraction);
+  const auto c = wake::pack(options_.jet);
+  std::array<WakeHypothesisFit, 3> fits;
+  for (int h = 0; h < 3; ++h) fits[h] = wake::fit_hypothesis(geometry_->ports, data, c.data(), h, options_);
+  const auto sol = wake::combine(fits, options_.temperature);
+  if (sol.best < 0) return Estimate::invalid("wake detected but no hypothesis could be fitted");
+  Estimate e;
+  e.covariance_m2 = options_.covariance_scale * sol.covariance_m2;
+  e.covariance_m2(1, 0) = e.covariance_m2(0, 1);
+  if (!symmetric_positive_definite(e.covariance_m2))
+    return Estimate::invalid("wake fit covariance is not positive definite");
+  e.valid = true;
+  e.position_world_m = sol.mean_m;
+  e.direction_prob = sol.prob;
+  // d is the scalar of the most probable action: the expectation 0.5 P(S) + P(R) would put a
+  // confident but not certain L (say 0.56 / 0.27 / 0.17) past the paper's 0.25 threshold into S.
+  e.d = direction_scalar(static_cast<Direction>(sol.best));
+  e.heading_rad = sol.fits[sol.best].pose[2];
+  e.timings.stages_ms = {{"detect", t_detect}, {"fit", ms_since(t0) - t_detect}};
+  return e;
+}
+
+void register_wake_fit(EstimatorRegistry& registry) {
+  registry.add("wake_fit",
+               "leader position and action from the pressure ports: a turbulent-jet model fitted in Ceres per "
+               "direction hypothesis, after a still-water detection test",
+               [](const EstimatorSpec& spec) -> std::unique_ptr<Estimator> {
+                 if (spec.rig == nullptr) throw ConfigError({spec.path + ": wake_fit needs the sensor rig"});
+                 auto o = config::load<WakeFitOptions>(spec.options, spec.source, spec.path);
+                 return std::make_unique<WakeFitEstimator>(spec.name, std::move(o), *spec.rig);
+               });
+}
+
+}  // namespace trifuse::geometry

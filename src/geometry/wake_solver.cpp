@@ -1,0 +1,265 @@
+#include "wake_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <ceres/ceres.h>
+
+namespace trifuse::geometry::wake {
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+}  // namespace
+
+std::array<double, kConstCount> pack(const WakeJetConstants& c) {
+  std::array<double, kConstCount> p{};
+  p[kLogSpread] = std::log(c.spread_rate);
+  p[kLogCoreRadius] = std::log(c.core_radius_m);
+  p[kLogStrength] = std::log(c.strength_m2_per_s);
+  p[kLogTurbulence] = std::log(c.turbulence_intensity);
+  p[kSideCoefficient] = c.side_coefficient;
+  p[kJetHeight] = c.jet_height_m;
+  p[kLogTurbulenceWidth] = std::log(c.turbulence_width_ratio);
+  p[kLogTurbulenceGrowth] = std::log(c.turbulence_growth_m);
+  return p;
+}
+
+WakeJetConstants unpack(const double* p) {
+  WakeJetConstants c;
+  c.spread_rate = std::exp(p[kLogSpread]);
+  c.core_radius_m = std::exp(p[kLogCoreRadius]);
+  c.strength_m2_per_s = std::exp(p[kLogStrength]);
+  c.turbulence_intensity = std::exp(p[kLogTurbulence]);
+  c.side_coefficient = p[kSideCoefficient];
+  c.jet_height_m = p[kJetHeight];
+  c.turbulence_width_ratio = std::exp(p[kLogTurbulenceWidth]);
+  c.turbulence_growth_m = std::exp(p[kLogTurbulenceGrowth]);
+  return c;
+}
+
+PortGeometry port_geometry(const SensorRig& rig, const WakeFitOptions& o) {
+  PortGeometry g;
+  const Eigen::Isometry3d T = rig.T_world_head_iso();
+  for (const auto& port : rig.pressure_ports) {
+    g.position_world_m.push_back(T * port.position_head_m);
+    g.facing_world.push_back((T.linear() * port.facing_head).normalized());
+  }
+  g.head_z_m = T.translation().z();
+  g.half_spacing_m = 0.5 * o.thruster_spacing_m;
+  g.rho_kg_m3 = o.water_density_kg_m3;
+  return g;
+}
+
+FrameData frame_data(const WindowFeatures& f, const WakeNoise& noise, double model_error_fraction) {
+  FrameData d;
+  d.mean_pa = f.mean_pa;
+  d.fluct_pa = f.fluct_pa;
+  d.still_fluct_pa = noise.still_fluct_pa;
+  const Eigen::ArrayXd signal_mean = f.mean_pa.array().max(0.0);
+  const Eigen::ArrayXd signal_fluct = (f.fluct_pa.array() - noise.still_fluct_pa).max(0.0);
+  const double k2 = model_error_fraction * model_error_fraction;
+  d.mean_sd_pa = (noise.port_mean_sd_pa * noise.port_mean_sd_pa + k2 * signal_mean.square()).sqrt().matrix();
+  d.fluct_sd_pa = (noise.fluct_sd_pa * noise.fluct_sd_pa + k2 * signal_fluct.square()).sqrt().matrix();
+  return d;
+}
+
+double hypothesis_heading_rad(int direction, const WakeFitOptions& o) {
+  return (direction == 0 ? 1.0 : direction == 2 ? -1.0 : 0.0) * o.turn_heading_deg * kDeg;
+}
+
+namespace {
+
+PositionPrior position_prior(const WakePositionPrior& p) {
+  Eigen::Matrix2d cov;
+  const double c = p.correlation * p.sd_m[0] * p.sd_m[1];
+  cov << p.sd_m[0] * p.sd_m[0], c, c, p.sd_m[1] * p.sd_m[1];
+  return PositionPrior({p.mean_m[0], p.mean_m[1]}, cov);
+}
+
+// 0.5 log det of the prior covariance: the prior's normalisation, which the hypotheses' costs
+// must carry to compare as posteriors.
+double prior_log_norm(const WakePositionPrior& p) {
+  return std::log(p.sd_m[0] * p.sd_m[1]) + 0.5 * std::log(1.0 - p.correlation * p.correlation);
+}
+
+double prior_cost(const PositionPrior& prior, const double* p) {
+  double r[2];
+  prior(p, r);
+  return 0.5 * (r[0] * r[0] + r[1] * r[1]);
+}
+
+double frame_cost(const PortGeometry& g, const JetSet& jets, const FrameData& f, const double* p,
+                  const double* c) {
+  std::vector<double> r(2 * g.size());
+  frame_residuals(g, jets, f, p, c, r.data());
+  double s = 0.0;
+  for (double v : r) s += v * v;
+  return 0.5 * s;
+}
+
+struct Start {
+  double cost;
+  std::array<double, kPoseCount> pose;
+};
+
+// Leader positions whose jets pass near the head: for each range y and each pushing thruster,
+// the x that puts that jet's axis through the head, and a few offsets around it.
+std::vector<Start> coarse_starts(const PortGeometry& g, const JetSet& jets, const FrameData& f, const double* c,
+                                 double heading, const PositionPrior& prior, const WakeFitOptions& o) {
+  Eigen::Vector3d head = Eigen::Vector3d::Zero();
+  for (const auto& q : g.position_world_m) head += q;
+  head /= static_cast<double>(g.size());
+  const double ch = std::cos(heading), sh = std::sin(heading), tn = std::tan(heading);
+  std::vector<Start> starts;
+  for (double y = o.search_y_m[0]; y <= o.search_y_m[1] + 1e-9; y += (y < 1.2 ? 0.05 : 0.1)) {
+    for (int side : {-1, 1}) {
+      if ((side < 0 && !jets.left) || (side > 0 && !jets.right)) continue;
+      const double ty = y + side * g.half_spacing_m * sh;
+      const double x_hit = head.x() - (ty - head.y()) * tn - side * g.half_spacing_m * ch;
+      for (double dx : {-0.05, -0.025, 0.0, 0.025, 0.05}) {
+        const double x = std::clamp(x_hit + dx, o.search_x_m[0], o.search_x_m[1]);
+        const std::array<double, kPoseCount> p = {x, y, heading, 0.0};
+        starts.push_back({frame_cost(g, jets, f, p.data(), c) + prior_cost(prior, p.data()), p});
+      }
+    }
+  }
+  std::sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
+  std::vector<Start> picked;
+  for (const auto& s : starts) {
+    bool distinct = true;
+    for (const auto& q : picked)
+      if (std::hypot(s.pose[0] - q.pose[0], s.pose[1] - q.pose[1]) < 0.08) distinct = false;
+    if (distinct) picked.push_back(s);
+    if (static_cast<int>(picked.size()) == o.starts_per_hypothesis) break;
+  }
+  return picked;
+}
+
+struct Refined {
+  bool ok = false;
+  double cost = std::numeric_limits<double>::infinity();
+  std::array<double, kPoseCount> pose{};
+};
+
+void add_blocks(ceres::Problem& problem, const PortGeometry& g, const JetSet& jets, const FrameData& f,
+                const double* c, double heading, const PositionPrior& prior, const WakeFitOptions& o, double* p) {
+  auto* data = new ceres::AutoDiffCostFunction<PoseCost, ceres::DYNAMIC, kPoseCount>(
+      new PoseCost(&g, jets, &f, c), static_cast<int>(2 * g.size()));
+  problem.AddResidualBlock(data, nullptr, p);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScalarPrior, 1, kPoseCount>(
+                               new ScalarPrior(2, heading, o.heading_prior_sd_deg * kDeg)),
+                           nullptr, p);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScalarPrior, 1, kPoseCount>(
+                               new ScalarPrior(3, 0.0, o.thrust_prior_sd)),
+                           nullptr, p);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionPrior, 2, kPoseCount>(new PositionPrior(prior)),
+                           nullptr, p);
+  problem.SetParameterLowerBound(p, 0, o.search_x_m[0]);
+  problem.SetParameterUpperBound(p, 0, o.search_x_m[1]);
+  problem.SetParameterLowerBound(p, 1, o.search_y_m[0]);
+  problem.SetParameterUpperBound(p, 1, o.search_y_m[1]);
+  const double dh = 4.0 * o.heading_prior_sd_deg * kDeg;
+  problem.SetParameterLowerBound(p, 2, heading - dh);
+  problem.SetParameterUpperBound(p, 2, heading + dh);
+  problem.SetParameterLowerBound(p, 3, -4.0 * o.thrust_prior_sd);
+  problem.SetParameterUpperBound(p, 3, 4.0 * o.thrust_prior_sd);
+}
+
+ceres::Solver::Options solver_options(const WakeFitOptions& o) {
+  ceres::Solver::Options s;
+  s.linear_solver_type = ceres::DENSE_QR;
+  s.max_num_iterations = o.max_iterations;
+  s.logging_type = ceres::SILENT;
+  s.minimizer_progress_to_stdout = false;
+  s.num_threads = 1;
+  s.function_tolerance = 1e-8;
+  s.parameter_tolerance = 1e-8;
+  return s;
+}
+
+}  // namespace
+
+WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                                 const WakeFitOptions& o) {
+  WakeHypothesisFit out;
+  const JetSet jets = jets_for(direction);
+  const double heading = hypothesis_heading_rad(direction, o);
+  const PositionPrior prior = position_prior(o.prior(direction));
+  const auto starts = coarse_starts(g, jets, f, c, heading, prior, o);
+  std::array<double, kPoseCount> best_pose{};
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const auto& s : starts) {
+    std::array<double, kPoseCount> p = s.pose;
+    ceres::Problem problem;
+    add_blocks(problem, g, jets, f, c, heading, prior, o, p.data());
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options(o), &problem, &summary);
+    if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) continue;
+    if (summary.final_cost < best_cost) {
+      best_cost = summary.final_cost;
+      best_pose = p;
+    }
+  }
+  if (!std::isfinite(best_cost)) return out;
+  // Covariance at the best optimum, from the same cost.
+  std::array<double, kPoseCount> p = best_pose;
+  ceres::Problem::Options po;
+  ceres::Problem problem(po);
+  add_blocks(problem, g, jets, f, c, heading, prior, o, p.data());
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
+  if (!covariance.Compute(blocks, &problem)) return out;
+  Eigen::Matrix<double, kPoseCount, kPoseCount, Eigen::RowMajor> cov;
+  if (!covariance.GetCovarianceBlock(p.data(), p.data(), cov.data())) return out;
+  out.ok = cov.allFinite();
+  out.cost = best_cost + prior_log_norm(o.prior(direction));
+  out.pose = best_pose;
+  out.covariance_m2 = cov.topLeftCorner<2, 2>();
+  return out;
+}
+
+std::array<double, 3> cost_probabilities(const std::array<double, 3>& costs, const std::array<bool, 3>& ok,
+                                         double temperature) {
+  double cmin = std::numeric_limits<double>::infinity();
+  for (int h = 0; h < 3; ++h)
+    if (ok[h]) cmin = std::min(cmin, costs[h]);
+  std::array<double, 3> p = {0.0, 0.0, 0.0};
+  double sum = 0.0;
+  for (int h = 0; h < 3; ++h) {
+    if (!ok[h]) continue;
+    p[h] = std::exp(-(costs[h] - cmin) / temperature);
+    sum += p[h];
+  }
+  if (sum > 0)
+    for (double& v : p) v /= sum;
+  return p;
+}
+
+WakeSolution combine(const std::array<WakeHypothesisFit, 3>& fits, double temperature) {
+  WakeSolution s;
+  s.fits = fits;
+  std::array<double, 3> costs{};
+  std::array<bool, 3> ok{};
+  for (int h = 0; h < 3; ++h) {
+    costs[h] = fits[h].cost;
+    ok[h] = fits[h].ok;
+  }
+  if (!ok[0] && !ok[1] && !ok[2]) return s;
+  s.prob = cost_probabilities(costs, ok, temperature);
+  s.best = static_cast<int>(std::max_element(s.prob.begin(), s.prob.end()) - s.prob.begin());
+  for (int h = 0; h < 3; ++h)
+    if (ok[h]) s.mean_m += s.prob[h] * Eigen::Vector2d(fits[h].pose[0], fits[h].pose[1]);
+  for (int h = 0; h < 3; ++h) {
+    if (!ok[h]) continue;
+    const Eigen::Vector2d d = Eigen::Vector2d(fits[h].pose[0], fits[h].pose[1]) - s.mean_m;
+    s.covariance_m2 += s.prob[h] * (fits[h].covariance_m2 + d * d.transpose());
+  }
+  return s;
+}
+
+}  // namespace trifuse::geometry::wake
