@@ -3,10 +3,12 @@
 #include <ceres/version.h>
 #include <pcl/pcl_config.h>
 
+#include "trifuse/geometry/wake_fit.hpp"
+
 namespace trifuse::geometry {
 
 void register_geometry_estimators(EstimatorRegistry& registry) {
-  (void)registry;  // each estimator adds its line here as it lands
+  register_wake_fit(registry);
 }
 
 std::map<std::string, std::string> geometry_library_versions() {
