@@ -5,6 +5,8 @@
 // to one. Internal errors (an exception the base class caught) count as failures.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <opencv2/core.hpp>
 
 #include "eval_fixtures.hpp"
@@ -21,11 +23,37 @@ std::vector<std::string> registered_types() {
   return out;
 }
 
+// The strategies need members: they get every single estimator type of the build.
+const std::set<std::string> kStrategies = {"gated", "covariance_weighted", "kalman"};
+
 class EstimatorContract : public ::testing::TestWithParam<std::string> {
  protected:
   std::unique_ptr<Estimator> make() const {
     YAML::Node node;
     node["type"] = GetParam();
+    if (kStrategies.count(GetParam())) {
+      YAML::Node members(YAML::NodeType::Sequence);
+      for (const auto& t : registered_types())
+        if (!kStrategies.count(t)) {
+          YAML::Node m;
+          m["type"] = t;
+          members.push_back(m);
+        }
+      if (members.size() == 0) {
+        YAML::Node m;
+        m["type"] = "test_echo_centroid";
+        testing::register_test_estimator();
+        members.push_back(m);
+      }
+      if (GetParam() == "kalman") {
+        YAML::Node inner;
+        inner["type"] = "covariance_weighted";
+        inner["members"] = members;
+        node["member"] = inner;
+      } else {
+        node["members"] = members;
+      }
+    }
     return builtin_registry().create(node, rig_, "contract test");
   }
   // A plausible observation: a mid-grey textured pair, four ranges, a quiet pressure window.
