@@ -144,13 +144,20 @@ std::string report_answer(const BenchResult& r) {
         << f(100.0 * b->valid_fraction, 0) << " %)";
       any = true;
     }
-    std::vector<std::string> rows;
-    for (const auto& c : ordered(r, &ResultRow::condition))
-      if (is_row(c))
-        if (const ResultRow* b = best(r, p, c)) rows.push_back(c + " `" + b->estimator + "` " + f(b->position_rmse_m, 3));
+    std::vector<std::string> rows, others;
+    for (const auto& c : ordered(r, &ResultRow::condition)) {
+      const ResultRow* b = best(r, p, c);
+      if (!b || c == "near" || c == "far" || c == "all") continue;
+      (is_row(c) ? rows : others)
+          .push_back(c + " `" + b->estimator + "` " + f(b->position_rmse_m, 3) + " m (" + f(100.0 * b->valid_fraction, 0) + " %)");
+    }
     if (!rows.empty()) {
       s << "; per row:";
       for (std::size_t i = 0; i < rows.size(); ++i) s << (i ? "," : "") << " " << rows[i];
+    }
+    if (!others.empty()) {
+      s << "; by what the sensors could see:";
+      for (std::size_t i = 0; i < others.size(); ++i) s << (i ? "," : "") << " " << others[i];
     }
     if (!any) s << ": no estimator is valid on half of any condition";
     s << ". ";
