@@ -81,7 +81,6 @@ std::vector<Problem> CameraSimOptions::validate() const {
   p.require(gamma >= 1 && gamma <= 3, "gamma", "must be in [1, 3] (got " + format_number(gamma) + ")");
   p.require(forward_scatter_reference_width_px > 0, "forward_scatter_reference_width_px",
             "must be > 0 (got " + format_number(forward_scatter_reference_width_px) + ")");
-  p.require(jpeg_quality >= 1 && jpeg_quality <= 100, "jpeg_quality", "must be in [1, 100] (got " + std::to_string(jpeg_quality) + ")");
   return p.take();
 }
 

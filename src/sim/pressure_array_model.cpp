@@ -10,7 +10,6 @@ std::vector<Problem> PressureSimOptions::validate() const {
   p.require(atmospheric_pa > 50000 && atmospheric_pa < 120000, "atmospheric_pa",
             "must be in (50000, 120000) (got " + format_number(atmospheric_pa) + ")");
   p.require(gravity_mps2 > 9 && gravity_mps2 < 10.5, "gravity_mps2", "must be in (9, 10.5) (got " + format_number(gravity_mps2) + ")");
-  p.require(sample_period_s > 0, "sample_period_s", "must be > 0 (got " + format_number(sample_period_s) + ")");
   p.require(port_side_coefficient >= -1 && port_side_coefficient <= 1, "port_side_coefficient",
             "must be in [-1, 1] (got " + format_number(port_side_coefficient) + ")");
   p.require(port_back_coefficient >= -1.5 && port_back_coefficient <= 1, "port_back_coefficient",
@@ -27,16 +26,17 @@ std::vector<Problem> PressureSimOptions::validate() const {
 
 PressureArrayModel::PressureArrayModel(const PressureSimOptions& options, const WakeOptions& wake, const Water& water,
                                        const SensorRig& rig, Rng& rng)
-    : options_(options), wake_(wake, water), water_(water), ports_(rig.pressure_ports) {
+    : options_(options), sample_period_s_(1.0 / rig.pressure_rate_hz), wake_(wake, water), water_(water),
+      ports_(rig.pressure_ports) {
   const std::size_t n = ports_.size();
   offsets_pa_.resize(static_cast<Eigen::Index>(n));
   for (std::size_t k = 0; k < n; ++k) offsets_pa_[static_cast<Eigen::Index>(k)] = options_.offset_sd_pa * rng.normal();
   for (std::size_t k = 0; k < n; ++k) {
-    drift_.emplace_back(options_.drift_sd_pa, options_.drift_tau_s, options_.sample_period_s);
+    drift_.emplace_back(options_.drift_sd_pa, options_.drift_tau_s, sample_period_s_);
     drift_.back().start(rng);
   }
   for (std::size_t k = 0; k <= n; ++k) {
-    turbulence_.emplace_back(1.0, wake.turbulence_time_s, options_.sample_period_s);
+    turbulence_.emplace_back(1.0, wake.turbulence_time_s, sample_period_s_);
     turbulence_.back().start(rng);
   }
 }

@@ -64,6 +64,12 @@ std::vector<Problem> SimConfig::validate() const {
       p.require(static_cast<std::size_t>(faults[i].sensor) < rig.pressure_ports.size(), key + ".sensor",
                 "no such pressure port (rig has " + std::to_string(rig.pressure_ports.size()) + ")");
   }
+  // The simulator pings the rangers one after another in one cycle (src/sim/simulator.cpp), so
+  // they must share one rate: a differing rate_hz would be ignored without a word.
+  for (std::size_t i = 1; i < rig.rangers.size(); ++i)
+    p.require(rig.rangers[i].rate_hz == rig.rangers[0].rate_hz, "rig.rangers[" + std::to_string(i) + "].rate_hz",
+              "the simulator pings all rangers in one cycle: rate_hz must equal rangers[0]'s (" +
+                  format_number(rig.rangers[0].rate_hz) + "), got " + format_number(rig.rangers[i].rate_hz));
   for (const auto& port : rig.pressure_ports)
     if (port.position_head_m.norm() > 0.5) p.add("rig.pressure_ports", "a port lies more than 0.5 m from the head");
   return p.take();

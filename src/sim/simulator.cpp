@@ -153,7 +153,7 @@ void Simulator::run_case(const CaseSpec& spec, CaseSink& sink) const {
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
       return c.rig.rangers[static_cast<std::size_t>(a)].slot_offset_s < c.rig.rangers[static_cast<std::size_t>(b)].slot_offset_s;
     });
-    // All rangers share one ping cycle, the slowest ranger's period.
+    // All rangers share one ping cycle (SimConfig::validate requires one rate_hz for all).
     double period = 0;
     for (const auto& r : c.rig.rangers) period = std::max(period, 1.0 / r.rate_hz);
     for (int cycle = 0; period > 0; ++cycle) {

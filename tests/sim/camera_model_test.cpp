@@ -173,20 +173,19 @@ TEST(CameraModel, ValidateListsEveryBadField) {
   o.propeller_blades = 0;
   o.read_noise_sigma = -0.1;
   o.gamma = 0.1;
-  o.jpeg_quality = 0;
   const auto problems = o.validate();
   std::vector<std::string> keys;
   for (const auto& p : problems) keys.push_back(p.key);
   for (const char* k : {"width_px", "exposure", "ambient_fraction", "tile_rgb", "caustic_waves", "propeller_blades",
-                        "read_noise_sigma", "gamma", "jpeg_quality"})
+                        "read_noise_sigma", "gamma"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-  EXPECT_EQ(problems.size(), 9u);
+  EXPECT_EQ(problems.size(), 8u);
   // The model refuses bad options with all problems in one ConfigError.
   try {
     StereoCameraModel m(o, Water::pool(), SensorRig::paper_default().camera, 1);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(e.problems().size(), 9u);
+    EXPECT_EQ(e.problems().size(), 8u);
   }
 }
 

@@ -218,9 +218,39 @@ TEST(PressureArrayModel, DeterministicPerSeed) {
   EXPECT_GT(differ, static_cast<int>(a.samples.size()) * 9 / 10);
 }
 
+// One source of the sampling rate: at a 20 Hz rig the drift keeps its 5 s correlation time
+// (it stepped with a separate 0.1 s period before, which halved it at 20 Hz).
+TEST(PressureArrayModel, DriftCorrelationTimeFollowsTheRigRate) {
+  SensorRig rig = SensorRig::paper_default();
+  rig.pressure_rate_hz = 20.0;
+  PressureSimOptions o;
+  o.white_noise_pa = 0.0;
+  o.quantization_pa = 1e-6;
+  o.offset_sd_pa = 0.0;
+  const Scene scene(PoolGeometry{}, TargetGeometry{}, TargetPose{});
+  Rng rng = Rng::stream(3, 0, Stream::kPressure);
+  PressureArrayModel model(o, WakeOptions{}, Water::pool(), rig, rng);
+  EXPECT_DOUBLE_EQ(model.sample_period_s(), 0.05);
+  const std::array<ThrusterState, 2> off{};
+  const Eigen::Isometry3d T = rig.T_world_head_iso();
+  std::vector<double> x;
+  const int n = 20 * 4000;  // 4000 s: 800 correlation times
+  for (int k = 0; k < n; ++k) x.push_back(model.sample(scene, T, off, 0.05 * k, rng)[0]);
+  double mean = 0;
+  for (double v : x) mean += v / n;
+  const int lag = 100;  // 5 s at 20 Hz
+  double c0 = 0, c1 = 0;
+  for (int k = 0; k + lag < n; ++k) {
+    c0 += (x[k] - mean) * (x[k] - mean);
+    c1 += (x[k] - mean) * (x[k + lag] - mean);
+  }
+  // exp(-1) = 0.37 at one correlation time; a 2.5 s process would give exp(-2) = 0.14.
+  EXPECT_NEAR(c1 / c0, std::exp(-1.0), 0.08);
+}
+
 TEST(PressureArrayModel, ValidateReportsEveryBadField) {
   PressureSimOptions p;
-  p.sample_period_s = 0;
+  p.offset_sd_pa = -1;
   p.white_noise_pa = -1;
   p.drift_tau_s = -5;
   p.turbulence_port_correlation = 2;
@@ -228,7 +258,7 @@ TEST(PressureArrayModel, ValidateReportsEveryBadField) {
   EXPECT_EQ(problems.size(), 4u);
   std::set<std::string> keys;
   for (const auto& q : problems) keys.insert(q.key);
-  EXPECT_EQ(keys, (std::set<std::string>{"sample_period_s", "white_noise_pa", "drift_tau_s", "turbulence_port_correlation"}));
+  EXPECT_EQ(keys, (std::set<std::string>{"offset_sd_pa", "white_noise_pa", "drift_tau_s", "turbulence_port_correlation"}));
   EXPECT_TRUE(PressureSimOptions{}.validate().empty());
 }
 

@@ -91,6 +91,30 @@ TEST(SimConfig, RejectsUnknownKeysAndBadValuesWithTheirPath) {
   EXPECT_GT(river.water.beta_d_per_m.x(), 2.0);
 }
 
+// One JPEG quality: output.jpeg_quality, the one the writer applies; camera.jpeg_quality is gone.
+TEST(SimConfig, OneJpegQuality) {
+  try {
+    SimConfig::load(kConfigs + "quick.yaml", {"camera.jpeg_quality=50"});
+    FAIL() << "camera.jpeg_quality was validated but never read; it must not be accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("camera.jpeg_quality: unknown key"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(SimConfig::load(kConfigs + "quick.yaml", {"output.jpeg_quality=50"}).output.jpeg_quality, 50);
+}
+
+// Every ranger pings in one cycle: a ranger whose rate differs is rejected, not silently ignored.
+TEST(SimConfig, RejectsRangersWithDifferentRates) {
+  try {
+    SimConfig::load(kConfigs + "quick.yaml", {"rig.rangers[2].rate_hz=5"});
+    FAIL() << "a 5 Hz ranger among 10 Hz ones must be rejected";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig.rangers[2].rate_hz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("one cycle"), std::string::npos) << e.what();
+  }
+  const SimConfig all5 = SimConfig::load(kConfigs + "quick.yaml", {"rig.rangers=[{name: a0, rate_hz: 5}, {name: a1, rate_hz: 5}]"});
+  EXPECT_EQ(all5.rig.rangers.size(), 2u);
+}
+
 TEST(Simulator, SameSeedSameBytesAnyThreadCountOtherSeedOtherBytes) {
   const fs::path a = temp_dir("det_a"), b = temp_dir("det_b"), c = temp_dir("det_c");
   write_dataset(small_config(), a, 1);

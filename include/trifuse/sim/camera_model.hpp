@@ -88,7 +88,6 @@ struct CameraSimOptions {
   double vignetting = 0.25;              ///< relative fall-off at the image corner
   double gamma = 2.2;                    ///< output encoding I^(1/gamma)
   double forward_scatter_reference_width_px = 320;  ///< Water::forward_scatter_px_per_m is for this width
-  int jpeg_quality = 90;                 ///< recommended quality for the data writer (not applied here)
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -139,7 +138,6 @@ struct CameraSimOptions {
     v("gamma", gamma, "output gamma");
     v("forward_scatter_reference_width_px", forward_scatter_reference_width_px,
       "image width for which Water::forward_scatter_px_per_m is given");
-    v("jpeg_quality", jpeg_quality, "recommended JPEG quality for the writer, 1..100");
   }
 };
 

@@ -26,7 +26,6 @@ namespace trifuse::sim {
 struct PressureSimOptions {
   double atmospheric_pa = 101325.0;       ///< air pressure on the water surface [S, standard]
   double gravity_mps2 = 9.81;             ///< rho g = 9.79 Pa/mm with rho = 998 [D]
-  double sample_period_s = 0.1;           ///< 10 Hz, all ports together [S, paper]
   // Port response: a port reads C(theta) 0.5 rho |u|^2, theta between the flow coming in and
   // the port's inward normal. C = cos^2 + c_side sin^2 in front, c_side sin^2 + c_back cos^2 behind.
   double port_side_coefficient = -0.3;    ///< flow along the face: slight suction [E]
@@ -46,7 +45,6 @@ struct PressureSimOptions {
   void fields(V& v) {
     v("atmospheric_pa", atmospheric_pa, "air pressure on the water surface [Pa]");
     v("gravity_mps2", gravity_mps2, "gravitational acceleration [m/s^2]");
-    v("sample_period_s", sample_period_s, "time between samples [s]");
     v("port_side_coefficient", port_side_coefficient, "pressure coefficient for flow along the port's face");
     v("port_back_coefficient", port_back_coefficient, "pressure coefficient for flow from behind the port");
     v("turbulence_port_correlation", turbulence_port_correlation, "share (0..1) of the turbulent fluctuation common to all ports");
@@ -66,7 +64,11 @@ class PressureArrayModel {
   PressureArrayModel(const PressureSimOptions& options, const WakeOptions& wake, const Water& water, const SensorRig& rig,
                      Rng& rng);
 
-  /// Absolute pressure [Pa] of every port in rig order, quantized. Call every sample_period_s,
+  /// Time between samples: the rig's pressure_rate_hz, the one source of the sampling rate
+  /// (the drift and turbulence processes step with it).
+  double sample_period_s() const { return sample_period_s_; }
+
+  /// Absolute pressure [Pa] of every port in rig order, quantized. Call every sample_period_s(),
   /// in time order; the propellers count as started at the first call with non-zero thrust.
   Eigen::VectorXd sample(const Scene& scene, const Eigen::Isometry3d& T_world_head,
                          const std::array<ThrusterState, 2>& thrusters, double t_s, Rng& rng);
@@ -80,6 +82,7 @@ class PressureArrayModel {
 
  private:
   PressureSimOptions options_;
+  double sample_period_s_;
   WakeModel wake_;
   Water water_;
   std::vector<PressurePort> ports_;

@@ -79,7 +79,7 @@ struct OutputOptions {
   template <class V>
   void fields(V& v) {
     v("image_format", image_format, "jpeg or png");
-    v("jpeg_quality", jpeg_quality, "JPEG quality 1..100 (the camera's compression)");
+    v("jpeg_quality", jpeg_quality, "JPEG quality 1..100 the dataset writer applies (the one JPEG key)");
   }
 };
 
