@@ -41,16 +41,22 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+void restore_interrupted_replace(const std::string& target) {
+  namespace fs = std::filesystem;
+  const fs::path dst(target);
+  const fs::path old(target + ".old");
+  std::error_code ec;
+  if (fs::exists(dst) || !fs::exists(old)) return;
+  fs::rename(old, dst, ec);
+  if (ec) throw DataError(old.string() + ": cannot restore to " + target + " (" + ec.message() + ")");
+}
+
 void replace_directory(const std::string& staging, const std::string& target) {
   namespace fs = std::filesystem;
   const fs::path dst(target);
   const fs::path old(target + ".old");
   std::error_code ec;
-  // An earlier run that crashed between its two renames left only the old directory: restore it.
-  if (!fs::exists(dst) && fs::exists(old)) {
-    fs::rename(old, dst, ec);
-    if (ec) throw DataError(old.string() + ": cannot restore to " + target + " (" + ec.message() + ")");
-  }
+  restore_interrupted_replace(target);
   fs::remove_all(old, ec);
   if (fs::exists(dst)) {
     fs::rename(dst, old, ec);

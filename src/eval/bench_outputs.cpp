@@ -108,6 +108,7 @@ void write_bench_outputs(const std::string& dir, const ExperimentConfig& cfg, co
   fs::path out = fs::path(dir).lexically_normal();
   if (out.filename().empty()) out = out.parent_path();
   const fs::path staging = out.string() + ".partial";
+  restore_interrupted_replace(out.string());
   std::error_code ec;
   fs::remove_all(staging, ec);
   fs::create_directories(staging, ec);

@@ -33,6 +33,7 @@ void simulate_dataset(const sim::Simulator& simulator, const std::string& dir, c
                       const sim::Simulator::Progress& progress) {
   fs::path out = fs::path(dir).lexically_normal();
   if (out.filename().empty()) out = out.parent_path();  // "data/quick/" names "data/quick"
+  restore_interrupted_replace(out.string());  // an earlier run that died mid-swap left it at .old
   if (fs::exists(out) && !fs::is_empty(out) && !options.overwrite)
     throw DataError(dir + ": exists and is not empty (use --overwrite to replace it once the new dataset is complete)");
   const fs::path staging = out.string() + ".partial";

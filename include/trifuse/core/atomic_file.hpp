@@ -16,6 +16,11 @@ void write_file_atomically(const std::string& path, const std::string& content);
 /// Throws DataError naming the paths on failure.
 void replace_directory(const std::string& staging, const std::string& target);
 
+/// When a replace_directory() of `target` was interrupted between its two renames (`target`
+/// missing, `target.old` present), moves `target.old` back. Call before long work that will
+/// replace `target`, so the old directory is in place should that work fail too.
+void restore_interrupted_replace(const std::string& target);
+
 /// A unique temporary path beside `path` (same directory, so rename() is atomic).
 std::string temporary_path_for(const std::string& path);
 

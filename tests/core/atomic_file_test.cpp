@@ -1,0 +1,73 @@
+// Atomic files and directory replacement: nothing already written is lost at any crash point.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "trifuse/core/atomic_file.hpp"
+
+namespace trifuse {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Dir {
+  fs::path p = fs::temp_directory_path() / ("trifuse_atomic_" + std::to_string(::getpid()) + "_" +
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  Dir() { fs::remove_all(p); fs::create_directories(p); }
+  ~Dir() { std::error_code ec; fs::remove_all(p, ec); }
+};
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f);
+  std::string s;
+  std::getline(in, s);
+  return s;
+}
+
+void make_dir_with(const fs::path& d, const std::string& text) {
+  fs::create_directories(d);
+  std::ofstream(d / "data.txt") << text;
+}
+
+TEST(AtomicFile, WritesAndReplacesWholeFiles) {
+  Dir d;
+  write_file_atomically((d.p / "a.txt").string(), "one");
+  write_file_atomically((d.p / "a.txt").string(), "two");
+  EXPECT_EQ(read(d.p / "a.txt"), "two");
+  for (const auto& e : fs::directory_iterator(d.p)) EXPECT_EQ(e.path().filename(), "a.txt");  // no temporaries left
+}
+
+TEST(ReplaceDirectory, SwapsInTheNewOneAndLeavesNoOld) {
+  Dir d;
+  make_dir_with(d.p / "out", "old");
+  make_dir_with(d.p / "out.partial", "new");
+  replace_directory((d.p / "out.partial").string(), (d.p / "out").string());
+  EXPECT_EQ(read(d.p / "out/data.txt"), "new");
+  EXPECT_FALSE(fs::exists(d.p / "out.old"));
+  EXPECT_FALSE(fs::exists(d.p / "out.partial"));
+}
+
+// A crash between the two renames leaves only out.old. The next run must not delete it: it is
+// restored before any new work, and a replace that follows still works.
+TEST(ReplaceDirectory, ACrashBetweenTheRenamesLosesNothing) {
+  Dir d;
+  make_dir_with(d.p / "out.old", "old");
+  restore_interrupted_replace((d.p / "out").string());
+  EXPECT_EQ(read(d.p / "out/data.txt"), "old");
+  EXPECT_FALSE(fs::exists(d.p / "out.old"));
+  // Same state again, then a replace without an explicit restore first.
+  fs::rename(d.p / "out", d.p / "out.old");
+  make_dir_with(d.p / "out.partial", "new");
+  replace_directory((d.p / "out.partial").string(), (d.p / "out").string());
+  EXPECT_EQ(read(d.p / "out/data.txt"), "new");
+  // Nothing to restore when the target exists: an unrelated out.old stays untouched.
+  make_dir_with(d.p / "out.old", "stale");
+  restore_interrupted_replace((d.p / "out").string());
+  EXPECT_EQ(read(d.p / "out/data.txt"), "new");
+}
+
+}  // namespace
+}  // namespace trifuse
