@@ -1,0 +1,245 @@
+#include "stereo_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+namespace trifuse::geometry {
+namespace {
+
+constexpr double kChi2Two95 = 5.991;
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::array<double, 3> kHeadingRad = {kPi / 4, 0.0, -kPi / 4};  // L, S, R
+constexpr int kMinSamplesPerAction = 8;
+
+int action_index(Direction d) { return static_cast<int>(d); }
+
+// Reference point minus centroid in the camera's horizontal (lateral, depth) frame.
+Eigen::Vector2d offset_of(const ClusterMeasurement& m, const GroundTruth& t) {
+  const Eigen::Vector2d r = Eigen::Vector2d(t.x_m, t.y_m) - m.centroid_world_m.head<2>();
+  return {r.dot(m.lateral_world), r.dot(m.depth_world)};
+}
+
+// Least squares offset = a + b z over `rows` (two passes: the second without the residuals
+// beyond 3 robust SDs of the first, so a wrong cluster does not bend the line).
+void fit_offset_line(const std::vector<const CalibrationSample*>& rows, Eigen::Vector2d& a, Eigen::Vector2d& b) {
+  std::vector<char> keep(rows.size(), 1);
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Matrix2d AtA = Eigen::Matrix2d::Zero();
+    Eigen::Matrix2d AtY = Eigen::Matrix2d::Zero();  // columns: lateral, depth
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (!keep[i]) continue;
+      const Eigen::Vector2d x(1.0, rows[i]->cluster.depth_m);
+      AtA += x * x.transpose();
+      AtY += x * offset_of(rows[i]->cluster, rows[i]->truth).transpose();
+    }
+    AtA += 1e-6 * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix2d coef = AtA.ldlt().solve(AtY);  // rows: a, b
+    a = coef.row(0).transpose();
+    b = coef.row(1).transpose();
+    std::vector<double> res(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      res[i] = (offset_of(rows[i]->cluster, rows[i]->truth) - a - b * rows[i]->cluster.depth_m).norm();
+    std::vector<double> sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double limit = 3.0 * 1.4826 * sorted[sorted.size() / 2] + 1e-3;
+    for (std::size_t i = 0; i < rows.size(); ++i) keep[i] = res[i] <= limit;
+  }
+}
+
+// Mean offset and the spread of the per-action offsets under the posterior.
+void mixture_offset(const ClusterMeasurement& m, const StereoCalibration& c, const std::array<double, 3>& p,
+                    Eigen::Vector2d& mean, Eigen::Matrix2d& spread) {
+  std::array<Eigen::Vector2d, 3> o;
+  mean.setZero();
+  for (int k = 0; k < 3; ++k) {
+    o[k] = c.offset_a_m[k] + c.offset_b[k] * m.depth_m;
+    mean += p[k] * o[k];
+  }
+  spread.setZero();
+  for (int k = 0; k < 3; ++k) spread += p[k] * (o[k] - mean) * (o[k] - mean).transpose();
+}
+
+// Covariance in the (lateral, depth) frame under sigmas and scale, with the mixture spread and,
+// for a cluster cut by the image border, the truncation term.
+Eigen::Matrix2d total_lat_depth(const ClusterMeasurement& m, double sd, double sp, double sm, double st,
+                                double scale, const Eigen::Matrix2d& spread) {
+  Eigen::Matrix2d S = stereo_error_lat_depth(m, sd, sp, sm);
+  if (m.touches_left || m.touches_right) S += st * st * Eigen::Matrix2d::Identity();
+  return scale * S + spread;
+}
+
+struct Residual {
+  const ClusterMeasurement* m;
+  Eigen::Vector2d r;  // truth minus prediction (lateral, depth)
+  Eigen::Matrix2d spread;
+};
+
+double negative_log_likelihood(const std::vector<Residual>& rs, double sd, double sp, double sm, double st) {
+  double nll = 0;
+  for (const auto& x : rs) {
+    const Eigen::Matrix2d S = total_lat_depth(*x.m, sd, sp, sm, st, 1.0, x.spread);
+    nll += std::log(S.determinant()) + x.r.dot(S.ldlt().solve(x.r));
+  }
+  return nll;
+}
+
+// Coordinate search of the four sigmas in log space (deterministic, a few hundred evaluations).
+void fit_sigmas(const std::vector<Residual>& rs, StereoCalibration& c) {
+  std::array<double, 4> s = {c.disparity_sigma_px, c.lateral_sigma_px, c.model_sigma_m, c.truncated_sigma_m};
+  double best = negative_log_likelihood(rs, s[0], s[1], s[2], s[3]);
+  for (double step = 2.0; step > 1.01; step = std::sqrt(step)) {
+    for (int round = 0; round < 8; ++round) {
+      bool moved = false;
+      for (int k = 0; k < 4; ++k)
+        for (double f : {step, 1.0 / step}) {
+          auto t = s;
+          t[k] = std::clamp(t[k] * f, 1e-4, 50.0);
+          const double v = negative_log_likelihood(rs, t[0], t[1], t[2], t[3]);
+          if (v < best) {
+            best = v;
+            s = t;
+            moved = true;
+          }
+        }
+      if (!moved) break;
+    }
+  }
+  c.disparity_sigma_px = s[0];
+  c.lateral_sigma_px = s[1];
+  c.model_sigma_m = s[2];
+  c.truncated_sigma_m = s[3];
+}
+
+}  // namespace
+
+StereoCalibration StereoCalibration::defaults(const StereoErrorModelOptions& o) {
+  StereoCalibration c;
+  // Ideal shapes: S shows the tail disc (spread across the line of sight), L and R a flank
+  // along the hull's axis at +-45 deg.
+  c.feature_mean = {Eigen::Vector2d(0.0, -0.5), Eigen::Vector2d(0.5, 0.0), Eigen::Vector2d(0.0, 0.5)};
+  for (int k = 0; k < 3; ++k) {
+    c.offset_a_m[k].setZero();
+    c.offset_b[k].setZero();
+    c.feature_cov[k] = 0.1 * Eigen::Matrix2d::Identity();
+  }
+  c.disparity_sigma_px = o.disparity_sigma_px;
+  c.lateral_sigma_px = o.lateral_sigma_px;
+  c.model_sigma_m = o.model_sigma_m;
+  return c;
+}
+
+Eigen::Vector2d orientation_features(const ClusterMeasurement& m) {
+  const Eigen::Matrix2d& C = m.cov_lat_depth_m2;
+  const double tr = C(0, 0) + C(1, 1);
+  if (!(tr > 1e-12)) return Eigen::Vector2d::Zero();
+  return {(C(0, 0) - C(1, 1)) / tr, 2.0 * C(0, 1) / tr};
+}
+
+std::array<double, 3> direction_posterior(const ClusterMeasurement& m, const StereoCalibration& c) {
+  const Eigen::Vector2d f = orientation_features(m);
+  std::array<double, 3> logl{};
+  double best = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2d d = f - c.feature_mean[k];
+    logl[k] = -0.5 * (d.dot(c.feature_cov[k].ldlt().solve(d)) + std::log(c.feature_cov[k].determinant()));
+    best = std::max(best, logl[k]);
+  }
+  std::array<double, 3> p{};
+  double sum = 0;
+  for (int k = 0; k < 3; ++k) sum += (p[k] = std::exp(logl[k] - best) + 1e-3);
+  for (double& x : p) x /= sum;
+  return p;
+}
+
+Eigen::Matrix2d stereo_error_lat_depth(const ClusterMeasurement& m, double sd, double sp, double sm) {
+  const double z = m.depth_m;
+  const double lat = z * sp / m.focal_px;
+  const double dep = z * z * sd / (m.focal_px * m.baseline_m);
+  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+  S(0, 0) = lat * lat + sm * sm;
+  S(1, 1) = dep * dep + sm * sm;
+  return S;
+}
+
+Estimate estimate_from_cluster(const ClusterMeasurement& m, const StereoCalibration& c) {
+  Estimate e;
+  e.valid = true;
+  e.direction_prob = direction_posterior(m, c);
+  Eigen::Vector2d off;
+  Eigen::Matrix2d spread;
+  mixture_offset(m, c, e.direction_prob, off, spread);
+  Eigen::Matrix2d A;  // (lateral, depth) -> world xy
+  A.col(0) = m.lateral_world;
+  A.col(1) = m.depth_world;
+  e.position_world_m = m.centroid_world_m.head<2>() + A * off;
+  const Eigen::Matrix2d S = total_lat_depth(m, c.disparity_sigma_px, c.lateral_sigma_px, c.model_sigma_m,
+                                            c.truncated_sigma_m, c.scale, spread);
+  const Eigen::Matrix2d W = A * S * A.transpose();
+  e.covariance_m2 = 0.5 * (W + W.transpose());
+  e.d = 0.5 * e.direction_prob[1] + e.direction_prob[2];
+  double h = 0;
+  for (int k = 0; k < 3; ++k) h += e.direction_prob[k] * kHeadingRad[k];
+  e.heading_rad = h;
+  return e;
+}
+
+StereoCalibration calibrate_stereo(const std::vector<CalibrationSample>& samples, const StereoErrorModelOptions& o) {
+  StereoCalibration c = StereoCalibration::defaults(o);
+  // The model is learnt from the clusters that are the leader (within the gate of the truth);
+  // offsets and shapes from the whole ones (not cut by the image border).
+  std::vector<const CalibrationSample*> leader;
+  std::array<std::vector<const CalibrationSample*>, 3> by_action;
+  for (const auto& s : samples) {
+    if ((Eigen::Vector2d(s.truth.x_m, s.truth.y_m) - s.cluster.centroid_world_m.head<2>()).norm() > o.fit_gate_m)
+      continue;
+    leader.push_back(&s);
+    if (!s.cluster.touches_left && !s.cluster.touches_right)
+      by_action[action_index(s.truth.direction)].push_back(&s);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const auto& rows = by_action[k];
+    if (static_cast<int>(rows.size()) < kMinSamplesPerAction) continue;
+    fit_offset_line(rows, c.offset_a_m[k], c.offset_b[k]);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto* s : rows) mean += orientation_features(s->cluster);
+    mean /= static_cast<double>(rows.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto* s : rows) {
+      const Eigen::Vector2d d = orientation_features(s->cluster) - mean;
+      cov += d * d.transpose();
+    }
+    c.feature_mean[k] = mean;
+    c.feature_cov[k] = cov / static_cast<double>(rows.size() - 1) + 1e-3 * Eigen::Matrix2d::Identity();
+  }
+  if (leader.size() < 3 * kMinSamplesPerAction) return c;
+  // Residuals of the full prediction (posterior-weighted offsets), then the sigmas by maximum
+  // likelihood, then the scale that gives the training coverage asked for.
+  std::vector<Residual> rs;
+  rs.reserve(leader.size());
+  for (const auto* s : leader) {
+    const auto p = direction_posterior(s->cluster, c);
+    Residual x{&s->cluster, {}, {}};
+    Eigen::Vector2d off;
+    mixture_offset(s->cluster, c, p, off, x.spread);
+    x.r = offset_of(s->cluster, s->truth) - off;
+    rs.push_back(x);
+  }
+  fit_sigmas(rs, c);
+  std::vector<double> d2;
+  d2.reserve(rs.size());
+  for (const auto& x : rs) {
+    const Eigen::Matrix2d S = total_lat_depth(*x.m, c.disparity_sigma_px, c.lateral_sigma_px, c.model_sigma_m,
+                                              c.truncated_sigma_m, 1.0, x.spread);
+    d2.push_back(x.r.dot(S.ldlt().solve(x.r)));
+  }
+  const std::size_t q = std::min(d2.size() - 1, static_cast<std::size_t>(std::ceil(o.coverage * d2.size())));
+  std::nth_element(d2.begin(), d2.begin() + q, d2.end());
+  c.scale = std::max(1e-3, d2[q] / kChi2Two95);
+  c.fitted = true;
+  return c;
+}
+
+}  // namespace trifuse::geometry

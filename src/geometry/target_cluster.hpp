@@ -1,0 +1,30 @@
+// find_target_cluster (private to the geometry layer): from the foreground points of one stereo
+// pair to the cluster that is the leader's hull. PCL voxel grid, statistical outlier removal,
+// Euclidean clustering, then the choice: wide enough not to be a frame post, narrow enough to
+// be the hull, the most points among those.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stereo_pipeline.hpp"
+
+namespace trifuse::geometry {
+
+/// The outcome of clustering: the measurement of the chosen cluster, or why there is none.
+struct ClusterSearch {
+  std::optional<ClusterMeasurement> cluster;
+  std::string reason;
+  int clusters = 0;  ///< clusters of at least min_cluster_points
+  std::vector<ClusterMeasurement> candidates;  ///< every cluster measured (for diagnostics)
+  double tolerance_m = 0;                      ///< the clustering tolerance used
+};
+
+/// Clusters `points_world_m` (the foreground, already cropped) and summarises the target cluster.
+/// `g` gives the camera (to measure depth, lateral extent and image borders).
+ClusterSearch find_target_cluster(const std::vector<Eigen::Vector3f>& points_world_m, const StereoGeometry& g,
+                                  const StereoClusterOptions& options);
+
+}  // namespace trifuse::geometry
