@@ -119,11 +119,12 @@ StereoCalibration StereoCalibration::defaults(const StereoErrorModelOptions& o) 
   StereoCalibration c;
   // Ideal shapes: S shows the tail disc (spread across the line of sight), L and R a flank
   // along the hull's axis at +-45 deg.
-  c.feature_mean = {Eigen::Vector2d(0.0, -0.5), Eigen::Vector2d(0.5, 0.0), Eigen::Vector2d(0.0, 0.5)};
+  c.feature_mean = {Eigen::Vector4d(0.0, -0.5, 0.0, 0.0), Eigen::Vector4d(0.5, 0.0, 0.0, 0.0),
+                    Eigen::Vector4d(0.0, 0.5, 0.0, 0.0)};
   for (int k = 0; k < 3; ++k) {
     c.offset_a_m[k].setZero();
     c.offset_b[k].setZero();
-    c.feature_cov[k] = 0.1 * Eigen::Matrix2d::Identity();
+    c.feature_cov[k] = Eigen::Vector4d(0.1, 0.1, 1.0, 0.1).asDiagonal();
   }
   c.disparity_sigma_px = o.disparity_sigma_px;
   c.lateral_sigma_px = o.lateral_sigma_px;
@@ -131,19 +132,21 @@ StereoCalibration StereoCalibration::defaults(const StereoErrorModelOptions& o) 
   return c;
 }
 
-Eigen::Vector2d orientation_features(const ClusterMeasurement& m) {
+Eigen::Vector4d orientation_features(const ClusterMeasurement& m) {
   const Eigen::Matrix2d& C = m.cov_lat_depth_m2;
   const double tr = C(0, 0) + C(1, 1);
-  if (!(tr > 1e-12)) return Eigen::Vector2d::Zero();
-  return {(C(0, 0) - C(1, 1)) / tr, 2.0 * C(0, 1) / tr};
+  const double width = m.lateral_max_m - m.lateral_min_m;
+  if (!(tr > 1e-12) || !(width > 1e-6)) return Eigen::Vector4d::Zero();
+  const double middle = 0.5 * (m.lateral_min_m + m.lateral_max_m);
+  return {(C(0, 0) - C(1, 1)) / tr, 2.0 * C(0, 1) / tr, std::clamp(m.lateral_skew, -3.0, 3.0), -middle / width};
 }
 
 std::array<double, 3> direction_posterior(const ClusterMeasurement& m, const StereoCalibration& c) {
-  const Eigen::Vector2d f = orientation_features(m);
+  const Eigen::Vector4d f = orientation_features(m);
   std::array<double, 3> logl{};
   double best = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector2d d = f - c.feature_mean[k];
+    const Eigen::Vector4d d = f - c.feature_mean[k];
     logl[k] = -0.5 * (d.dot(c.feature_cov[k].ldlt().solve(d)) + std::log(c.feature_cov[k].determinant()));
     best = std::max(best, logl[k]);
   }
@@ -203,16 +206,16 @@ StereoCalibration calibrate_stereo(const std::vector<CalibrationSample>& samples
     const auto& rows = by_action[k];
     if (static_cast<int>(rows.size()) < kMinSamplesPerAction) continue;
     fit_offset_line(rows, c.offset_a_m[k], c.offset_b[k]);
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    Eigen::Vector4d mean = Eigen::Vector4d::Zero();
     for (const auto* s : rows) mean += orientation_features(s->cluster);
     mean /= static_cast<double>(rows.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    Eigen::Matrix4d cov = Eigen::Matrix4d::Zero();
     for (const auto* s : rows) {
-      const Eigen::Vector2d d = orientation_features(s->cluster) - mean;
+      const Eigen::Vector4d d = orientation_features(s->cluster) - mean;
       cov += d * d.transpose();
     }
     c.feature_mean[k] = mean;
-    c.feature_cov[k] = cov / static_cast<double>(rows.size() - 1) + 1e-3 * Eigen::Matrix2d::Identity();
+    c.feature_cov[k] = cov / static_cast<double>(rows.size() - 1) + 1e-3 * Eigen::Matrix4d::Identity();
   }
   if (leader.size() < 3 * kMinSamplesPerAction) return c;
   // Residuals of the full prediction (posterior-weighted offsets), then the sigmas by maximum

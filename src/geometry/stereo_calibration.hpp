@@ -21,10 +21,12 @@ struct CalibrationSample {
   GroundTruth truth;
 };
 
-/// The orientation features of a cluster: the horizontal scatter's anisotropy as
+/// The shape features of a cluster: the horizontal scatter's anisotropy as
 /// ((var_lat - var_depth), 2 cov) / (var_lat + var_depth), i.e. e (cos 2 phi, sin 2 phi) for a
-/// principal axis at angle phi from the camera's lateral axis with elongation e in [0, 1].
-Eigen::Vector2d orientation_features(const ClusterMeasurement& m);
+/// principal axis at angle phi from the camera's lateral axis with elongation e in [0, 1]; the
+/// lateral skewness (a flank or a frame post on one side); and where the centroid sits in the
+/// lateral extent ((centroid - middle) / width, in [-0.5, 0.5]).
+Eigen::Vector4d orientation_features(const ClusterMeasurement& m);
 
 /// P(L), P(S), P(R) of a cluster under the calibration's class models (equal priors).
 std::array<double, 3> direction_posterior(const ClusterMeasurement& m, const StereoCalibration& c);

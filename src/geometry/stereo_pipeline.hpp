@@ -45,6 +45,7 @@ struct ClusterMeasurement {
   double lateral_min_m = 0, lateral_max_m = 0;  ///< extent across the line of sight (camera x at the centroid)
   double height_m = 0;           ///< vertical extent
   Eigen::Matrix2d cov_lat_depth_m2 = Eigen::Matrix2d::Zero();  ///< scatter of (lateral, depth) about the centroid
+  double lateral_skew = 0;       ///< third standardized moment of the lateral coordinate
   bool touches_left = false, touches_right = false;  ///< the cluster reaches an image border
   int points = 0;
   double focal_px = 0, baseline_m = 0;  ///< of the working geometry

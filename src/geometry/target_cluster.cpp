@@ -84,6 +84,10 @@ ClusterMeasurement measure(const Cloud& cloud, const pcl::PointIndices& idx, con
     lmax = std::max(lmax, p.x());
   }
   m.cov_lat_depth_m2 /= std::max(1, m.points - 1);
+  double m3 = 0;
+  for (const auto& p : ld) m3 += p.x() * p.x() * p.x();
+  const double sd = std::sqrt(std::max(1e-12, m.cov_lat_depth_m2(0, 0)));
+  m.lateral_skew = m3 / std::max(1, m.points) / (sd * sd * sd);
   m.lateral_min_m = lmin;
   m.lateral_max_m = lmax;
   m.depth_m = (T_rect_world * m.centroid_world_m).z();
@@ -114,7 +118,7 @@ ClusterSearch find_target_cluster(const std::vector<Eigen::Vector3f>& points, co
   for (const auto& p : *cloud) depths.push_back((T_rect_world * p.getVector3fMap()).z());
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
   const double z_med = depths[depths.size() / 2];
-  const double tol = o.cluster_tolerance_m * std::max(0.3, z_med) + o.tolerance_per_m2 * z_med * z_med;
+  const double tol = std::max(o.cluster_tolerance_m + o.tolerance_per_m2 * z_med * z_med, 1.5 * o.voxel_leaf_m);
 
   auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
   tree->setInputCloud(cloud);

@@ -110,9 +110,10 @@ TEST(StereoEval, DISABLED_FitAndTestOnDataset) {
   std::printf("calibration: fitted %d sigma_d %.3f px sigma_px %.3f px sigma_m %.4f m sigma_t %.4f m scale %.3f\n",
               c.fitted, c.disparity_sigma_px, c.lateral_sigma_px, c.model_sigma_m, c.truncated_sigma_m, c.scale);
   for (int k = 0; k < 3; ++k)
-    std::printf("  action %d offset a (%.4f, %.4f) b (%.4f, %.4f) feature mean (%.3f, %.3f) sd (%.3f, %.3f)\n", k,
-                c.offset_a_m[k].x(), c.offset_a_m[k].y(), c.offset_b[k].x(), c.offset_b[k].y(), c.feature_mean[k].x(),
-                c.feature_mean[k].y(), std::sqrt(c.feature_cov[k](0, 0)), std::sqrt(c.feature_cov[k](1, 1)));
+    std::printf("  action %d offset a (%.4f, %.4f) b (%.4f, %.4f) feature mean (%.3f, %.3f, %.3f, %.3f) sd (%.3f, %.3f, %.3f, %.3f)\n", k,
+                c.offset_a_m[k].x(), c.offset_a_m[k].y(), c.offset_b[k].x(), c.offset_b[k].y(), c.feature_mean[k][0],
+                c.feature_mean[k][1], c.feature_mean[k][2], c.feature_mean[k][3], std::sqrt(c.feature_cov[k](0, 0)),
+                std::sqrt(c.feature_cov[k](1, 1)), std::sqrt(c.feature_cov[k](2, 2)), std::sqrt(c.feature_cov[k](3, 3)));
 
   std::ofstream dump;
   const std::string dump_path = env_or("TRIFUSE_STEREO_DUMP", "");

@@ -100,7 +100,7 @@ struct StereoClusterOptions {
   double voxel_leaf_m = 0.01;            ///< voxel grid leaf
   int outlier_mean_k = 8;                ///< statistical outlier removal: neighbours
   double outlier_stddev_mult = 2.0;      ///< statistical outlier removal: threshold in SDs
-  double cluster_tolerance_m = 0.02;     ///< Euclidean clustering distance, at 1 m depth
+  double cluster_tolerance_m = 0.025;    ///< Euclidean clustering distance at zero depth
   double tolerance_per_m2 = 0.01;        ///< tolerance grows by this times depth^2 (stereo depth noise)
   int min_cluster_points = 12;           ///< smaller clusters are noise
   double min_width_m = 0.04;             ///< a hull cluster is at least this wide (frame posts are 0.02 m)
@@ -113,7 +113,7 @@ struct StereoClusterOptions {
     v("voxel_leaf_m", voxel_leaf_m, "voxel grid leaf size [m]");
     v("outlier_mean_k", outlier_mean_k, "statistical outlier removal: neighbours");
     v("outlier_stddev_mult", outlier_stddev_mult, "statistical outlier removal: threshold [SD]");
-    v("cluster_tolerance_m", cluster_tolerance_m, "Euclidean clustering tolerance at 1 m [m]");
+    v("cluster_tolerance_m", cluster_tolerance_m, "Euclidean clustering tolerance at zero depth [m]");
     v("tolerance_per_m2", tolerance_per_m2, "clustering tolerance growth per depth^2 [1/m]");
     v("min_cluster_points", min_cluster_points, "clusters with fewer points are ignored");
     v("min_width_m", min_width_m, "narrower clusters (frame posts) are not the target [m]");
@@ -162,17 +162,17 @@ struct StereoTriangulationOptions {
   }
 };
 
-/// What fit() learns: per action, the offset from the cluster's centroid to the reference point
-/// (in the leader's frame: forward, lateral), the class model of the orientation features, and
-/// the error model's sigmas.
+/// What fit() learns: per action, the offset from the cluster's centroid to the reference point,
+/// the class model of the shape features (horizontal anisotropy, lateral asymmetry), and the
+/// error model's sigmas.
 struct StereoCalibration {
   /// Reference point minus centroid, per action (L, S, R), in the camera's horizontal frame:
   /// (lateral x, depth z) [m], as offset = a + b * depth.
   std::array<Eigen::Vector2d, 3> offset_a_m;
   std::array<Eigen::Vector2d, 3> offset_b;
   /// Orientation features per action: mean and covariance (Gaussian class model).
-  std::array<Eigen::Vector2d, 3> feature_mean;
-  std::array<Eigen::Matrix2d, 3> feature_cov;
+  std::array<Eigen::Vector4d, 3> feature_mean;
+  std::array<Eigen::Matrix4d, 3> feature_cov;
   double disparity_sigma_px = 0.3;
   double lateral_sigma_px = 1.5;
   double model_sigma_m = 0.03;
