@@ -23,22 +23,29 @@ Eigen::Vector2d offset_of(const ClusterMeasurement& m, const GroundTruth& t) {
 }
 
 // Least squares offset = a + b z over `rows` (two passes: the second without the residuals
-// beyond 3 robust SDs of the first, so a wrong cluster does not bend the line).
+// beyond 3 robust SDs of the first, so a wrong cluster does not bend the line). The slope is
+// ridge-regularised toward 0 (as if 0.02 m^2 of depth variance backed it), so a split whose
+// depths barely vary (one grid row) gives a constant offset, not a wild extrapolation.
 void fit_offset_line(const std::vector<const CalibrationSample*>& rows, Eigen::Vector2d& a, Eigen::Vector2d& b) {
   std::vector<char> keep(rows.size(), 1);
   for (int pass = 0; pass < 2; ++pass) {
-    Eigen::Matrix2d AtA = Eigen::Matrix2d::Zero();
-    Eigen::Matrix2d AtY = Eigen::Matrix2d::Zero();  // columns: lateral, depth
+    double n = 0, zbar = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (keep[i]) n += 1, zbar += rows[i]->cluster.depth_m;
+    zbar /= std::max(1.0, n);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero(), cov_zr = Eigen::Vector2d::Zero();
+    double var_z = 0;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       if (!keep[i]) continue;
-      const Eigen::Vector2d x(1.0, rows[i]->cluster.depth_m);
-      AtA += x * x.transpose();
-      AtY += x * offset_of(rows[i]->cluster, rows[i]->truth).transpose();
+      const double dz = rows[i]->cluster.depth_m - zbar;
+      const Eigen::Vector2d r = offset_of(rows[i]->cluster, rows[i]->truth);
+      mean += r;
+      cov_zr += dz * r;
+      var_z += dz * dz;
     }
-    AtA += 1e-6 * Eigen::Matrix2d::Identity();
-    const Eigen::Matrix2d coef = AtA.ldlt().solve(AtY);  // rows: a, b
-    a = coef.row(0).transpose();
-    b = coef.row(1).transpose();
+    mean /= std::max(1.0, n);
+    b = cov_zr / (var_z + 0.02 * n + 1e-12);
+    a = mean - b * zbar;
     std::vector<double> res(rows.size());
     for (std::size_t i = 0; i < rows.size(); ++i)
       res[i] = (offset_of(rows[i]->cluster, rows[i]->truth) - a - b * rows[i]->cluster.depth_m).norm();
