@@ -3,11 +3,13 @@
 #include <ceres/version.h>
 #include <pcl/pcl_config.h>
 
+#include "trifuse/geometry/stereo_triangulation.hpp"
 #include "trifuse/geometry/wake_fit.hpp"
 
 namespace trifuse::geometry {
 
 void register_geometry_estimators(EstimatorRegistry& registry) {
+  register_stereo_triangulation(registry);
   register_wake_fit(registry);
 }
 
