@@ -1,9 +1,11 @@
 #include "trifuse/geometry/geometry_estimators.hpp"
 
+#include "trifuse/geometry/acoustic_trilateration.hpp"
+
 namespace trifuse::geometry {
 
 void register_geometry_estimators(EstimatorRegistry& registry) {
-  (void)registry;  // each estimator adds its line here as it lands
+  register_acoustic_trilateration(registry);
 }
 
 }  // namespace trifuse::geometry

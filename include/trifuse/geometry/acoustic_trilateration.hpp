@@ -1,0 +1,146 @@
+// AcousticTrilateration (type `acoustic_trilateration`): the leader's position from the four
+// rangers' latest echoes by robust nonlinear least squares (Ceres) over a model of the leader's
+// tail. Echoes that match the pool's expected background are gated out, the beam cones decide
+// which beams can have heard the leader, and the heading is one of a few hypotheses whose
+// posterior weights the result (and, where the ranges carry evidence, the direction).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/core/estimator_registry.hpp"
+#include "trifuse/core/sensor_rig.hpp"
+#include "trifuse/geometry/environment_map.hpp"
+#include "trifuse/geometry/leader_hull.hpp"
+
+namespace trifuse::geometry {
+
+/// Range noise of one echo: sigma(r) = floor + per_m * r, and a model-error term added in
+/// quadrature (what the hull model leaves unexplained). fit() calibrates all three.
+struct AcousticNoiseOptions {
+  double sigma_floor_m = 0.0032;  ///< noise SD at zero range [m]
+  double sigma_per_m = 0.00093;   ///< growth of the SD with range [m per m]
+  double model_error_m = 0.003;   ///< SD of the hull model's error per echo [m]
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("sigma_floor_m", sigma_floor_m, "range noise SD at zero range [m]");
+    v("sigma_per_m", sigma_per_m, "growth of the range noise SD per metre of range");
+    v("model_error_m", model_error_m, "SD of the hull model's error, added in quadrature [m]");
+  }
+};
+
+/// Robust loss of the range residuals (in units of sigma).
+enum class AcousticLoss { kCauchy, kHuber, kNone };
+
+/// Options of the `acoustic_trilateration` estimator.
+struct AcousticTrilaterationOptions {
+  LeaderHullOptions hull;
+  double target_depth_offset_m = 0.0;  ///< leader's reference point above the head centre [m]
+  std::vector<double> heading_hypotheses_deg = {45.0, 0.0, -45.0};  ///< candidate leader headings
+  AcousticNoiseOptions noise;
+  AcousticLoss loss = AcousticLoss::kCauchy;
+  double loss_scale_sigma = 3.0;        ///< where the robust loss bends [sigma]
+  double association_gate_m = 0.03;     ///< an echo farther than this (+ gate_sigma) from every part is not the leader's
+  double association_gate_sigma = 4.0;  ///< ... plus this many sigma of its range
+  double outlier_cost = 10.0;           ///< negative log-likelihood charged for an echo left unexplained
+  double cone_margin_deg = 1.5;         ///< tolerance of the cone tests (soft cone edge)
+  double max_age_s = 0.5;               ///< older readings are ignored
+  EnvironmentMapOptions environment_map;
+  int background_rings = 6;             ///< rings of rays cast over each cone to predict the background
+  double background_max_incidence_deg = 30.0;  ///< a surface within this of normal incidence is heard
+  double background_gate_m = 0.05;      ///< an echo this close to the predicted background (or beyond) is background
+  bool calibrate = true;                ///< fit() calibrates biases, noise, model error and covariance scale
+  double calibration_gate_m = 0.03;     ///< training echoes this close to the truth's model are the leader's
+  int aspect_bins = 9;                  ///< bins of the aspect-dependent echo offset over 0..90 deg
+  bool calibrate_covariance = true;     ///< fit() scales the covariance so the training coverage is 95 %
+  bool direction_from_heading = true;   ///< direction probabilities from the heading posterior
+  int max_iterations = 25;              ///< Ceres iterations per solve
+  int starts = 3;                       ///< distinct starting positions refined per heading hypothesis
+  double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("hull", hull, "the leader's tail and the frame's posts, as measured");
+    v("target_depth_offset_m", target_depth_offset_m, "leader's reference point above the head centre [m]");
+    v("heading_hypotheses_deg", heading_hypotheses_deg, "candidate leader headings [deg, + toward -x]");
+    v("noise", noise, "range noise model");
+    v("loss", loss, "robust loss: cauchy, huber or none");
+    v("loss_scale_sigma", loss_scale_sigma, "scale of the robust loss [sigma]");
+    v("association_gate_m", association_gate_m, "max distance of an echo from the model to be the leader's [m]");
+    v("association_gate_sigma", association_gate_sigma, "added to the gate: this many sigma of the range");
+    v("outlier_cost", outlier_cost, "cost (negative log-likelihood) of declaring an echo an outlier");
+    v("cone_margin_deg", cone_margin_deg, "tolerance of the beam-cone tests [deg]");
+    v("max_age_s", max_age_s, "readings older than this are ignored [s]");
+    v("environment_map", environment_map, "the pool, for the predicted background echo");
+    v("background_rings", background_rings, "rings of rays over each cone for the background prediction");
+    v("background_max_incidence_deg", background_max_incidence_deg, "audible incidence of a surface [deg]");
+    v("background_gate_m", background_gate_m, "an echo within this of the background (or beyond) is background [m]");
+    v("calibrate", calibrate, "fit() calibrates biases, noise, model error, covariance scale");
+    v("calibration_gate_m", calibration_gate_m, "training echoes within this of the truth's model are used [m]");
+    v("aspect_bins", aspect_bins, "bins of the aspect-dependent echo offset over 0..90 deg");
+    v("calibrate_covariance", calibrate_covariance, "fit() scales the covariance to 95 % training coverage");
+    v("direction_from_heading", direction_from_heading, "direction probabilities from the heading posterior");
+    v("max_iterations", max_iterations, "Ceres iterations per solve");
+    v("starts", starts, "distinct starting positions refined per heading hypothesis");
+    v("seed_step_deg", seed_step_deg, "bearing step of the starting-position sweep [deg]");
+  }
+};
+
+/// What fit() learned (or the defaults before it ran).
+struct AcousticCalibration {
+  std::vector<double> ranger_bias_m;      ///< per ranger (rig order): mean reading - model, body echoes
+  double post_bias_m = 0.0;               ///< the same for post echoes
+  std::vector<double> aspect_offset_m;    ///< per aspect bin: offset of the body echo beyond the model
+  AcousticNoiseOptions noise;             ///< calibrated noise model
+  double covariance_scale = 1.0;          ///< multiplies the solver's covariance (3 or more beams on the leader)
+  double covariance_scale_two_beams = 1.0;  ///< the same where only two beams hear the leader
+  std::size_t echoes_used = 0;            ///< training echoes the calibration rests on
+};
+
+class AcousticTrilateration : public Estimator {
+ public:
+  /// Throws ConfigError when the options are invalid or the rig has no rangers.
+  AcousticTrilateration(std::string name, const SensorRig& rig, AcousticTrilaterationOptions options);
+  ~AcousticTrilateration() override;
+  AcousticTrilateration(const AcousticTrilateration&);
+
+  std::string name() const override { return name_; }
+  Modalities required() const override { return Modality::kAcoustic; }
+  void fit(const LabelledSource& train) override;
+  std::unique_ptr<Estimator> clone() const override;
+
+  const AcousticTrilaterationOptions& options() const { return options_; }
+  const AcousticCalibration& calibration() const;
+
+ protected:
+  Estimate estimate_impl(const Observation& obs) override;
+
+ private:
+  struct State;
+  /// estimate_impl(), also reporting how many echoes the chosen fit explains.
+  Estimate solve(const Observation& obs, int* target_echoes) const;
+  std::string name_;
+  AcousticTrilaterationOptions options_;
+  std::shared_ptr<State> state_;  ///< rig beams, background, calibration (copied on fit)
+};
+
+/// Registers `acoustic_trilateration`.
+void register_acoustic_trilateration(EstimatorRegistry& registry);
+
+}  // namespace trifuse::geometry
+
+namespace trifuse::config {
+template <>
+struct EnumNames<geometry::AcousticLoss> {
+  static std::vector<std::pair<geometry::AcousticLoss, const char*>> items() {
+    return {{geometry::AcousticLoss::kCauchy, "cauchy"}, {geometry::AcousticLoss::kHuber, "huber"},
+            {geometry::AcousticLoss::kNone, "none"}};
+  }
+};
+}  // namespace trifuse::config

@@ -1,0 +1,142 @@
+#include "acoustic_echo_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace trifuse::geometry {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+int part_count(const LeaderHullOptions& hull) { return hull.model_posts ? kHullPartCount : 3; }
+
+}  // namespace
+
+AcousticCalibration default_calibration(const AcousticTrilaterationOptions& o, std::size_t rangers) {
+  AcousticCalibration cal;
+  cal.ranger_bias_m.assign(rangers, 0.0);
+  cal.aspect_offset_m.assign(static_cast<std::size_t>(std::max(1, o.aspect_bins)), 0.0);
+  cal.noise = o.noise;
+  return cal;
+}
+
+AcousticEchoModel::AcousticEchoModel(const SensorRig& rig, const AcousticTrilaterationOptions& o,
+                                     const EnvironmentMap& map)
+    : options_(o) {
+  BeamBackgroundSampling sampling;
+  sampling.rings = o.background_rings;
+  sampling.max_incidence_deg = o.background_max_incidence_deg;
+  const auto backgrounds = predict_beam_backgrounds(map, rig, sampling);
+  const Eigen::Isometry3d T = rig.T_world_head_iso();
+  for (std::size_t i = 0; i < rig.rangers.size(); ++i) {
+    const Ranger& r = rig.rangers[i];
+    AcousticBeam b;
+    b.origin_world_m = T * r.position_head_m;
+    b.axis_world = (T.linear() * r.axis_head()).normalized();
+    b.half_angle_rad = r.half_angle_deg * kDeg;
+    b.min_range_m = r.min_range_m;
+    b.max_range_m = r.max_range_m;
+    b.background = backgrounds[i];
+    beams_.push_back(b);
+  }
+  target_z_m_ = T.translation().z() + o.target_depth_offset_m;
+}
+
+std::optional<std::string> AcousticEchoModel::classify(const RangeReadings& in, std::vector<EchoClass>& out) const {
+  const auto n = static_cast<Eigen::Index>(beams_.size());
+  if (in.range_m.size() != n)
+    return "expected " + std::to_string(n) + " ranger readings, got " + std::to_string(in.range_m.size());
+  if (in.age_s.size() != 0 && in.age_s.size() != n)
+    return "expected " + std::to_string(n) + " reading ages, got " + std::to_string(in.age_s.size());
+  out.assign(beams_.size(), EchoClass::kNoEcho);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double r = in.range_m[i];
+    if (std::isinf(r)) return "ranger " + std::to_string(i) + " reads an infinite range";
+    const double age = in.age_s.size() == n ? in.age_s[i] : 0.0;
+    if (std::isinf(age) || age < 0) return "ranger " + std::to_string(i) + " has an invalid reading age";
+    if (std::isnan(r)) continue;
+    const AcousticBeam& b = beams_[static_cast<std::size_t>(i)];
+    if (age > options_.max_age_s) {
+      out[i] = EchoClass::kStale;
+    } else if (r < b.min_range_m || r > b.max_range_m) {
+      out[i] = EchoClass::kOutOfLimits;
+    } else if (b.background.audible() && r >= b.background.nearest_m - options_.background_gate_m) {
+      // Consistent with the background, or beyond its first audible surface, where no leader
+      // inside the pool can be.
+      out[i] = EchoClass::kBackground;
+    } else {
+      out[i] = EchoClass::kCandidate;
+    }
+  }
+  return std::nullopt;
+}
+
+double AcousticEchoModel::sigma_m(double r, const AcousticCalibration& cal) const {
+  const double noise = cal.noise.sigma_floor_m + cal.noise.sigma_per_m * std::max(0.0, r);
+  return std::sqrt(noise * noise + cal.noise.model_error_m * cal.noise.model_error_m);
+}
+
+double AcousticEchoModel::correction_m(int ranger, HullPart part, double aspect, const AcousticCalibration& cal) const {
+  if (!is_body_part(part)) return cal.post_bias_m;
+  double c = ranger < static_cast<int>(cal.ranger_bias_m.size()) ? cal.ranger_bias_m[static_cast<std::size_t>(ranger)] : 0.0;
+  const auto& t = cal.aspect_offset_m;
+  if (t.empty()) return c;
+  // Linear interpolation between bin centres over 0..90 deg (clamped beyond).
+  const double width = 90.0 / static_cast<double>(t.size());
+  const double u = std::clamp(aspect / kDeg, 0.0, 90.0) / width - 0.5;
+  if (u <= 0) return c + t.front();
+  const auto k = static_cast<std::size_t>(u);
+  if (k + 1 >= t.size()) return c + t.back();
+  const double w = u - static_cast<double>(k);
+  return c + (1 - w) * t[k] + w * t[k + 1];
+}
+
+double AcousticEchoModel::part_range_m(int ranger, HullPart part, const Eigen::Vector2d& xy, double heading) const {
+  return hull_part_range(options_.hull, part, beams_[static_cast<std::size_t>(ranger)].origin_world_m, xy.x(), xy.y(),
+                         target_z_m_, heading);
+}
+
+double AcousticEchoModel::part_off_axis_rad(int ranger, HullPart part, const Eigen::Vector2d& xy, double heading) const {
+  const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
+  double q[3];
+  hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, heading, q);
+  return off_axis_rad(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2]));
+}
+
+std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double range_m, const Eigen::Vector2d& xy,
+                                                            double heading, const AcousticCalibration& cal,
+                                                            double gate_m) const {
+  const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
+  const double sigma = sigma_m(range_m, cal);
+  const double gate = gate_m + options_.association_gate_sigma * sigma;
+  const double margin = options_.cone_margin_deg * kDeg;
+  const double aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), heading);
+  std::optional<EchoAssociation> best;
+  double best_err = gate;
+  for (int k = 0; k < part_count(options_.hull); ++k) {
+    const auto part = static_cast<HullPart>(k);
+    if (part_off_axis_rad(ranger, part, xy, heading) > b.half_angle_rad + margin) continue;
+    const double model = part_range_m(ranger, part, xy, heading);
+    const double corrected = range_m - correction_m(ranger, part, aspect, cal);
+    const double err = std::abs(corrected - model);
+    if (err <= best_err) {
+      best_err = err;
+      best = EchoAssociation{part, model, corrected, sigma};
+    }
+  }
+  return best;
+}
+
+bool AcousticEchoModel::body_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading) const {
+  const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
+  const double margin = options_.cone_margin_deg * kDeg;
+  for (HullPart part : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
+    const double r = part_range_m(ranger, part, xy, heading);
+    if (r < b.min_range_m || r > b.max_range_m) continue;
+    if (part_off_axis_rad(ranger, part, xy, heading) < b.half_angle_rad - margin) return true;
+  }
+  return false;
+}
+
+}  // namespace trifuse::geometry

@@ -1,0 +1,81 @@
+// AcousticEchoModel: what the acoustic estimator knows of one ping per ranger: which readings
+// are usable, which match the pool's background, and which part of the leader (hull, thrusters,
+// frame posts) an echo most likely came from at a given pose, with its calibrated correction and
+// noise. Shared by estimate() and fit().
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "beam_background.hpp"
+#include "leader_hull_model.hpp"
+#include "trifuse/core/observation.hpp"
+#include "trifuse/core/sensor_rig.hpp"
+#include "trifuse/geometry/acoustic_trilateration.hpp"
+
+namespace trifuse::geometry {
+
+/// One ranger's beam in the world frame.
+struct AcousticBeam {
+  Eigen::Vector3d origin_world_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_world = Eigen::Vector3d::UnitY();
+  double half_angle_rad = 0.3;
+  double min_range_m = 0.1;
+  double max_range_m = 5.0;
+  BeamBackground background;
+};
+
+/// What one reading is.
+enum class EchoClass { kNoEcho, kStale, kOutOfLimits, kBackground, kCandidate };
+
+/// The part of the leader an echo is assigned to, and the numbers of that assignment.
+struct EchoAssociation {
+  HullPart part = HullPart::kHull;
+  double model_range_m = 0.0;      ///< range to that part's nearest surface
+  double corrected_range_m = 0.0;  ///< reading less the calibrated correction
+  double sigma_m = 0.0;            ///< noise + model error at this range
+};
+
+class AcousticEchoModel {
+ public:
+  AcousticEchoModel(const SensorRig& rig, const AcousticTrilaterationOptions& options, const EnvironmentMap& map);
+
+  const std::vector<AcousticBeam>& beams() const { return beams_; }
+  const AcousticTrilaterationOptions& options() const { return options_; }
+  /// Height of the leader's reference point in the world [m].
+  double target_z_m() const { return target_z_m_; }
+
+  /// Sorts each reading into a class; returns the reason when the readings cannot be used at all
+  /// (wrong size, infinite values, negative ages).
+  std::optional<std::string> classify(const RangeReadings& readings, std::vector<EchoClass>& classes) const;
+
+  /// Total SD [m] of an echo at range r: noise(r) and model error in quadrature.
+  double sigma_m(double range_m, const AcousticCalibration& cal) const;
+  /// Correction [m] (bias) of ranger i's echo off `part` seen at `aspect_rad`.
+  double correction_m(int ranger, HullPart part, double aspect_rad, const AcousticCalibration& cal) const;
+
+  /// The part within ranger i's cone whose (corrected) range is closest to `range_m`, when it is
+  /// within `gate_m` + gate_sigma sigma; std::nullopt when none is.
+  std::optional<EchoAssociation> associate(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
+                                           const AcousticCalibration& cal, double gate_m) const;
+  /// True when some part of the leader's body is inside ranger i's cone by more than the margin
+  /// and within its range limits: such a beam must have heard the leader.
+  bool body_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading_rad) const;
+  /// Angle [rad] from ranger i's axis to the nearest point of `part`.
+  double part_off_axis_rad(int ranger, HullPart part, const Eigen::Vector2d& xy, double heading_rad) const;
+  /// Range to the nearest point of `part` from ranger i (no correction).
+  double part_range_m(int ranger, HullPart part, const Eigen::Vector2d& xy, double heading_rad) const;
+
+ private:
+  AcousticTrilaterationOptions options_;
+  std::vector<AcousticBeam> beams_;
+  double target_z_m_ = 0.0;
+};
+
+/// An AcousticCalibration with the options' defaults for `rangers` rangers.
+AcousticCalibration default_calibration(const AcousticTrilaterationOptions& options, std::size_t rangers);
+
+}  // namespace trifuse::geometry

@@ -1,0 +1,303 @@
+#include "acoustic_heading_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <cstdio>
+#include <cstdlib>
+
+#include <ceres/covariance.h>
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include "acoustic_range_cost.hpp"
+
+namespace trifuse::geometry {
+
+namespace {
+
+std::unique_ptr<ceres::LossFunction> make_loss(const AcousticTrilaterationOptions& o) {
+  switch (o.loss) {
+    case AcousticLoss::kCauchy: return std::make_unique<ceres::CauchyLoss>(o.loss_scale_sigma);
+    case AcousticLoss::kHuber: return std::make_unique<ceres::HuberLoss>(o.loss_scale_sigma);
+    case AcousticLoss::kNone: break;
+  }
+  return nullptr;
+}
+
+// Adds the soft cone constraints: each associated part inside its beam's cone, the body outside
+// the cones of the beams that heard only the background.
+void add_cone_constraints(const AcousticEchoModel& model, const HeadingFit& fit, const std::vector<EchoClass>& classes,
+                          double* xy, ceres::Problem& problem) {
+  const auto& o = model.options();
+  const double margin = o.cone_margin_deg * M_PI / 180.0;
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    const AcousticBeam& b = model.beams()[i];
+    BeamConeCost c;
+    c.hull = o.hull;
+    c.ranger_world_m = b.origin_world_m;
+    c.axis_world = b.axis_world;
+    c.target_z_m = model.target_z_m();
+    c.heading_rad = fit.heading_rad;
+    if (fit.association[i]) {
+      c.part = fit.association[i]->part;
+      c.edge_rad = b.half_angle_rad + margin;
+      c.inside = true;
+      problem.AddResidualBlock(BeamConeCost::create(c), nullptr, xy);
+    } else if (classes[i] == EchoClass::kBackground) {
+      c.edge_rad = b.half_angle_rad - margin;
+      c.inside = false;
+      for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
+        c.part = p;
+        problem.AddResidualBlock(BeamConeCost::create(c), nullptr, xy);
+      }
+    }
+  }
+}
+
+// Builds the least-squares problem of the associated echoes over `xy`.
+void build_problem(const AcousticEchoModel& model, const HeadingFit& fit, double* xy, ceres::LossFunction* loss,
+                   ceres::Problem& problem) {
+  const auto& o = model.options();
+  for (std::size_t i = 0; i < fit.association.size(); ++i) {
+    if (!fit.association[i]) continue;
+    EchoRangeCost c;
+    c.hull = o.hull;
+    c.part = fit.association[i]->part;
+    c.ranger_world_m = model.beams()[i].origin_world_m;
+    c.target_z_m = model.target_z_m();
+    c.heading_rad = fit.heading_rad;
+    c.corrected_range_m = fit.association[i]->corrected_range_m;
+    c.sigma_m = fit.association[i]->sigma_m;
+    problem.AddResidualBlock(EchoRangeCost::create(c), loss, xy);
+  }
+  const auto& pool = o.environment_map.pool;
+  problem.SetParameterLowerBound(xy, 0, 0.0);
+  problem.SetParameterUpperBound(xy, 0, pool.size_x_m);
+  problem.SetParameterLowerBound(xy, 1, 0.0);
+  problem.SetParameterUpperBound(xy, 1, pool.size_y_m);
+}
+
+bool same_association(const std::vector<std::optional<EchoAssociation>>& a,
+                      const std::vector<std::optional<EchoAssociation>>& b) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].has_value() != b[i].has_value()) return false;
+    if (a[i] && a[i]->part != b[i]->part) return false;
+  }
+  return true;
+}
+
+int count_associated(const std::vector<std::optional<EchoAssociation>>& a) {
+  int n = 0;
+  for (const auto& x : a) n += x.has_value() ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+// Starting points: along each candidate echo's beam at a spread of bearings, and the forward
+// intersection of every pair of range circles (horizontal ranges, a typical echo offset added).
+std::vector<Eigen::Vector2d> seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
+                                   const std::vector<EchoClass>& classes) {
+  std::vector<Eigen::Vector2d> out;
+  std::vector<std::size_t> cand;
+  std::vector<double> rh(classes.size(), 0.0);
+  const double offset = 0.25 * model.options().hull.hull_diameter_m;
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    if (classes[i] != EchoClass::kCandidate) continue;
+    const AcousticBeam& b = model.beams()[i];
+    const double dz = b.origin_world_m.z() - model.target_z_m();
+    const double r = ranges[static_cast<Eigen::Index>(i)] + offset;
+    rh[i] = std::sqrt(std::max(1e-4, r * r - dz * dz));
+    cand.push_back(i);
+  }
+  if (cand.empty()) return out;
+  // A sweep over bearing at the median horizontal range, from the middle of the hearing rangers,
+  // across the union of their cones: the range is well determined, the bearing is not.
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  std::vector<double> r_sorted;
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t i : cand) {
+    const AcousticBeam& b = model.beams()[i];
+    centre += b.origin_world_m.head<2>() / static_cast<double>(cand.size());
+    r_sorted.push_back(rh[i]);
+    const double yaw = std::atan2(b.axis_world.x(), b.axis_world.y());
+    lo = std::min(lo, yaw - b.half_angle_rad);
+    hi = std::max(hi, yaw + b.half_angle_rad);
+  }
+  std::sort(r_sorted.begin(), r_sorted.end());
+  const double r = r_sorted[r_sorted.size() / 2];
+  const double step = model.options().seed_step_deg * M_PI / 180.0;
+  for (double a = lo; a <= hi + 1e-9; a += step) out.emplace_back(centre + r * Eigen::Vector2d(std::sin(a), std::cos(a)));
+  for (std::size_t p = 0; p < cand.size(); ++p)
+    for (std::size_t q = p + 1; q < cand.size(); ++q) {
+      const auto& bi = model.beams()[cand[p]];
+      const auto& bj = model.beams()[cand[q]];
+      const Eigen::Vector2d ci = bi.origin_world_m.head<2>(), cj = bj.origin_world_m.head<2>();
+      const double d = (cj - ci).norm();
+      if (d < 1e-6) continue;
+      const double ri = rh[cand[p]], rj = rh[cand[q]];
+      const double a = (ri * ri - rj * rj + d * d) / (2 * d);
+      const double h2 = ri * ri - a * a;
+      if (h2 <= 0) continue;
+      const Eigen::Vector2d e = (cj - ci) / d, n(-e.y(), e.x());
+      const Eigen::Vector2d m = ci + a * e;
+      const double h = std::sqrt(h2);
+      // Keep the intersection on the side the beams look to.
+      const Eigen::Vector2d fwd = (bi.axis_world + bj.axis_world).head<2>();
+      out.push_back(n.dot(fwd) >= 0 ? Eigen::Vector2d(m + h * n) : Eigen::Vector2d(m - h * n));
+    }
+  return out;
+}
+
+double robust_rho(const AcousticTrilaterationOptions& o, double s) {
+  const double a = o.loss_scale_sigma;
+  switch (o.loss) {
+    case AcousticLoss::kCauchy: return a * a * std::log1p(s / (a * a));
+    case AcousticLoss::kHuber: return s <= a * a ? s : 2.0 * a * std::sqrt(s) - a * a;
+    case AcousticLoss::kNone: break;
+  }
+  return s;
+}
+
+double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                  const std::vector<EchoClass>& classes, const Eigen::Vector2d& xy, double heading,
+                  std::vector<std::optional<EchoAssociation>>* association, int* violations) {
+  const auto& o = model.options();
+  double score = 0.0;
+  int v = 0;
+  if (association) association->assign(classes.size(), std::nullopt);
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    const int ri = static_cast<int>(i);
+    if (classes[i] == EchoClass::kCandidate) {
+      const auto a = model.associate(ri, ranges[ri], xy, heading, cal, o.association_gate_m);
+      if (a) {
+        const double res = (a->corrected_range_m - a->model_range_m) / a->sigma_m;
+        score += 0.5 * robust_rho(o, res * res);
+        if (association) (*association)[i] = a;
+      } else {
+        score += o.outlier_cost;
+      }
+    } else if (classes[i] == EchoClass::kBackground && model.body_inside_cone(ri, xy, heading)) {
+      score += o.outlier_cost;
+      ++v;
+    }
+  }
+  if (violations) *violations = v;
+  return score;
+}
+
+bool heading_fit_covariance(const AcousticEchoModel& model, HeadingFit& fit) {
+  auto loss = make_loss(model.options());
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  double xy[2] = {fit.xy.x(), fit.xy.y()};
+  build_problem(model, fit, xy, loss.get(), problem);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{xy, xy}};
+  if (!cov.Compute(blocks, &problem)) return false;
+  double c[4];
+  if (!cov.GetCovarianceBlock(xy, xy, c)) return false;
+  fit.covariance_m2 << c[0], c[1], c[2], c[3];
+  fit.has_covariance = fit.covariance_m2.allFinite() && fit.covariance_m2.determinant() > 0;
+  return fit.has_covariance;
+}
+
+namespace {
+
+// Local refinement from one start: solve, re-associate, until the association is stable.
+HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                  const std::vector<EchoClass>& classes, HeadingFit fit) {
+  const auto& o = model.options();
+  auto loss = make_loss(o);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  HeadingFit best = fit;  // the start itself competes
+  best.target_echoes = count_associated(fit.association);
+  best.solved = best.target_echoes >= 2;
+  if (!best.solved) best.score = std::numeric_limits<double>::infinity();
+  for (int round = 0; round < 4; ++round) {
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    double xy[2] = {fit.xy.x(), fit.xy.y()};
+    build_problem(model, fit, xy, loss.get(), problem);
+    add_cone_constraints(model, fit, classes, xy, problem);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (!summary.IsSolutionUsable()) break;
+    fit.xy = Eigen::Vector2d(xy[0], xy[1]);
+    std::vector<std::optional<EchoAssociation>> a;
+    fit.score = score_pose(model, cal, ranges, classes, fit.xy, fit.heading_rad, &a, &fit.cone_violations);
+    if (count_associated(a) < 2) break;
+    const bool stable = same_association(a, fit.association);
+    fit.association = a;
+    fit.target_echoes = count_associated(a);
+    fit.solved = true;
+    if (fit.score < best.score) best = fit;
+    if (stable) break;
+  }
+  return best;
+}
+
+}  // namespace
+
+HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                       const std::vector<EchoClass>& classes, double heading, const std::vector<Eigen::Vector2d>& seeds,
+                       bool covariance) {
+  // Rank the seeds by their score; refine the best few distinct ones and keep the best result.
+  std::vector<std::pair<double, HeadingFit>> ranked;
+  for (const auto& s : seeds) {
+    HeadingFit f;
+    f.heading_rad = heading;
+    f.xy = s;
+    f.score = score_pose(model, cal, ranges, classes, s, heading, &f.association);
+    if (count_associated(f.association) < 2) continue;
+    // One radial step: move the seed by the mean residual of its echoes, toward or away from them.
+    double mean = 0.0;
+    Eigen::Vector2d away = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < f.association.size(); ++i) {
+      if (!f.association[i]) continue;
+      mean += (f.association[i]->corrected_range_m - f.association[i]->model_range_m) / count_associated(f.association);
+      away += (s - model.beams()[i].origin_world_m.head<2>()).normalized();
+    }
+    HeadingFit g = f;
+    g.xy = s + mean * away.normalized();
+    g.score = score_pose(model, cal, ranges, classes, g.xy, heading, &g.association);
+    if (count_associated(g.association) >= 2 && g.score < f.score) f = std::move(g);
+    ranked.emplace_back(f.score, std::move(f));
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (std::getenv("ACOUSTIC_TRACE")) std::printf(" heading %.0f: %zu seeds, %zu ranked\n", heading * 180 / M_PI, seeds.size(), ranked.size());
+  HeadingFit best;
+  best.heading_rad = heading;
+  best.score = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector2d> tried;
+  const auto starts = static_cast<std::size_t>(model.options().starts);
+  for (const auto& [score, start] : ranked) {
+    if (tried.size() >= starts) break;
+    bool near = false;
+    const double sep = std::max(0.02, 0.04 * (start.xy - model.beams().front().origin_world_m.head<2>()).norm());
+    for (const auto& t : tried) near = near || (t - start.xy).norm() < sep;
+    if (near) continue;
+    tried.push_back(start.xy);
+    HeadingFit f = refine(model, cal, ranges, classes, start);
+    if (std::getenv("ACOUSTIC_TRACE"))
+      std::printf("  start (%.3f %.3f) score %.2f -> solved %d (%.3f %.3f) score %.2f\n", start.xy.x(), start.xy.y(),
+                   start.score, f.solved, f.xy.x(), f.xy.y(), f.score);
+    if (f.solved && f.score < best.score) best = std::move(f);
+  }
+  if (best.solved && covariance) heading_fit_covariance(model, best);
+  return best;
+}
+
+}  // namespace trifuse::geometry

@@ -1,0 +1,51 @@
+// One heading hypothesis of the acoustic estimator: associate the candidate echoes with the
+// leader's parts, solve the robust least squares over the position in Ceres, re-associate until
+// stable, and score the result (robust cost, unexplained echoes, cone violations).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "acoustic_echo_model.hpp"
+
+namespace trifuse::geometry {
+
+/// The result of one heading hypothesis.
+struct HeadingFit {
+  double heading_rad = 0.0;
+  bool solved = false;                       ///< at least two echoes were explained and Ceres converged
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
+  bool has_covariance = false;
+  double score = 0.0;                        ///< negative log-likelihood: robust cost + outliers + cone violations
+  int target_echoes = 0;                     ///< echoes explained by the leader
+  int cone_violations = 0;                   ///< background-only beams whose cone holds the body
+  std::vector<std::optional<EchoAssociation>> association;  ///< per ranger
+};
+
+/// Starting positions: along each candidate echo's beam at a spread of bearings, and the forward
+/// intersection of every pair of range circles.
+std::vector<Eigen::Vector2d> seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
+                                            const std::vector<EchoClass>& classes);
+
+/// Scores a pose: robust cost of the associated echoes, outlier_cost per unexplained candidate,
+/// outlier_cost per background beam whose cone holds the body. Fills `association`.
+double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                  const std::vector<EchoClass>& classes, const Eigen::Vector2d& xy, double heading_rad,
+                  std::vector<std::optional<EchoAssociation>>* association = nullptr, int* violations = nullptr);
+
+/// Fits the position for one heading from the best of `seeds`; computes the covariance
+/// (ceres::Covariance) when `covariance` is true.
+HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                       const std::vector<EchoClass>& classes, double heading_rad,
+                       const std::vector<Eigen::Vector2d>& seeds, bool covariance);
+
+/// Computes the covariance of an already solved fit (its association and position).
+bool heading_fit_covariance(const AcousticEchoModel& model, HeadingFit& fit);
+
+/// The robust loss rho(s) of the options, s = squared normalized residual (Ceres' convention).
+double robust_rho(const AcousticTrilaterationOptions& o, double s);
+
+}  // namespace trifuse::geometry

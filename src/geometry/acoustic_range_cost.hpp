@@ -1,0 +1,79 @@
+// Ceres cost functor of the acoustic estimator: one ranger's echo against the range to the
+// nearest surface of the leader part it is associated with, normalized by the range noise.
+#pragma once
+
+#include <ceres/autodiff_cost_function.h>
+
+#include <Eigen/Core>
+
+#include "leader_hull_model.hpp"
+#include "trifuse/geometry/leader_hull.hpp"
+
+namespace trifuse::geometry {
+
+/// Residual (corrected echo range - model range) / sigma over the leader's position (x, y) [m].
+/// `corrected_range_m` is the reading less the calibrated bias of that ranger and part.
+struct EchoRangeCost {
+  LeaderHullOptions hull;
+  HullPart part = HullPart::kHull;
+  Eigen::Vector3d ranger_world_m = Eigen::Vector3d::Zero();
+  double target_z_m = 0.0;
+  double heading_rad = 0.0;
+  double corrected_range_m = 0.0;
+  double sigma_m = 0.005;
+
+  template <class T>
+  bool operator()(const T* const position_xy, T* residual) const {
+    const T model = hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, heading_rad);
+    residual[0] = (T(corrected_range_m) - model) / T(sigma_m);
+    return true;
+  }
+
+  /// The AutoDiff cost function (one residual, one 2-vector parameter block); Ceres owns it.
+  static ceres::CostFunction* create(const EchoRangeCost& cost) {
+    return new ceres::AutoDiffCostFunction<EchoRangeCost, 1, 2>(new EchoRangeCost(cost));
+  }
+};
+
+}  // namespace trifuse::geometry
+
+namespace trifuse::geometry {
+
+/// Soft beam-cone constraint on the leader's position (x, y) [m]: zero while the nearest point of
+/// `part` is on the allowed side of the cone's edge, growing linearly (per `softness_rad`)
+/// beyond it. `inside` = true: the part must be inside the cone (a beam that heard it);
+/// false: outside (a beam that heard only the background).
+struct BeamConeCost {
+  LeaderHullOptions hull;
+  HullPart part = HullPart::kHull;
+  Eigen::Vector3d ranger_world_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_world = Eigen::Vector3d::UnitY();  ///< unit
+  double target_z_m = 0.0;
+  double heading_rad = 0.0;
+  double edge_rad = 0.3;       ///< the cone edge used (half-angle +- margin)
+  bool inside = true;
+  double softness_rad = 0.01;  ///< angle beyond the edge that costs one unit
+
+  template <class T>
+  bool operator()(const T* const position_xy, T* residual) const {
+    using std::atan2;
+    using std::sqrt;
+    T q[3];
+    hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, heading_rad, q);
+    const T vx = q[0] - T(ranger_world_m.x()), vy = q[1] - T(ranger_world_m.y()), vz = q[2] - T(ranger_world_m.z());
+    const T dot = vx * axis_world.x() + vy * axis_world.y() + vz * axis_world.z();
+    const T cx = vy * axis_world.z() - vz * axis_world.y();
+    const T cy = vz * axis_world.x() - vx * axis_world.z();
+    const T cz = vx * axis_world.y() - vy * axis_world.x();
+    const T angle = atan2(sqrt(cx * cx + cy * cy + cz * cz + T(1e-18)), dot);
+    const T excess = inside ? angle - T(edge_rad) : T(edge_rad) - angle;
+    residual[0] = excess > T(0) ? excess / T(softness_rad) : T(0);
+    return true;
+  }
+
+  static ceres::CostFunction* create(const BeamConeCost& cost) {
+    return new ceres::AutoDiffCostFunction<BeamConeCost, 1, 2>(new BeamConeCost(cost));
+  }
+};
+
+}  // namespace trifuse::geometry

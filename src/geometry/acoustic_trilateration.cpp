@@ -1,0 +1,210 @@
+#include "trifuse/geometry/acoustic_trilateration.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "acoustic_calibration.hpp"
+#include "acoustic_echo_model.hpp"
+#include "acoustic_heading_fit.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
+
+namespace trifuse::geometry {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Direction direction_of_heading(double heading_rad) {
+  if (heading_rad > 10 * kDeg) return Direction::kLeft;
+  if (heading_rad < -10 * kDeg) return Direction::kRight;
+  return Direction::kStraight;
+}
+
+}  // namespace
+
+std::vector<Problem> AcousticNoiseOptions::validate() const {
+  Problems p;
+  p.require(std::isfinite(sigma_floor_m) && sigma_floor_m > 0, "sigma_floor_m",
+            "must be > 0 (got " + format_number(sigma_floor_m) + ")");
+  p.require(std::isfinite(sigma_per_m) && sigma_per_m >= 0, "sigma_per_m",
+            "must be >= 0 (got " + format_number(sigma_per_m) + ")");
+  p.require(std::isfinite(model_error_m) && model_error_m >= 0, "model_error_m",
+            "must be >= 0 (got " + format_number(model_error_m) + ")");
+  return p.take();
+}
+
+std::vector<Problem> AcousticTrilaterationOptions::validate() const {
+  Problems p;
+  p.nested("hull", hull.validate());
+  p.require(std::isfinite(target_depth_offset_m) && std::abs(target_depth_offset_m) <= 1.0, "target_depth_offset_m",
+            "must be within [-1, 1] m (got " + format_number(target_depth_offset_m) + ")");
+  p.require(!heading_hypotheses_deg.empty(), "heading_hypotheses_deg", "must list at least one heading");
+  for (std::size_t i = 0; i < heading_hypotheses_deg.size(); ++i)
+    p.require(std::isfinite(heading_hypotheses_deg[i]) && std::abs(heading_hypotheses_deg[i]) <= 180.0,
+              "heading_hypotheses_deg[" + std::to_string(i) + "]",
+              "must be within [-180, 180] deg (got " + format_number(heading_hypotheses_deg[i]) + ")");
+  p.nested("noise", noise.validate());
+  p.require(std::isfinite(loss_scale_sigma) && loss_scale_sigma > 0, "loss_scale_sigma",
+            "must be > 0 (got " + format_number(loss_scale_sigma) + ")");
+  p.require(std::isfinite(association_gate_m) && association_gate_m >= 0, "association_gate_m",
+            "must be >= 0 (got " + format_number(association_gate_m) + ")");
+  p.require(std::isfinite(association_gate_sigma) && association_gate_sigma >= 0, "association_gate_sigma",
+            "must be >= 0 (got " + format_number(association_gate_sigma) + ")");
+  p.require(std::isfinite(outlier_cost) && outlier_cost > 0, "outlier_cost",
+            "must be > 0 (got " + format_number(outlier_cost) + ")");
+  p.require(std::isfinite(cone_margin_deg) && cone_margin_deg >= 0 && cone_margin_deg < 30, "cone_margin_deg",
+            "must be in [0, 30) deg (got " + format_number(cone_margin_deg) + ")");
+  p.require(std::isfinite(max_age_s) && max_age_s > 0, "max_age_s", "must be > 0 (got " + format_number(max_age_s) + ")");
+  p.nested("environment_map", environment_map.validate());
+  p.require(background_rings >= 1 && background_rings <= 30, "background_rings",
+            "must be in [1, 30] (got " + std::to_string(background_rings) + ")");
+  p.require(std::isfinite(background_max_incidence_deg) && background_max_incidence_deg > 0 &&
+                background_max_incidence_deg <= 90,
+            "background_max_incidence_deg", "must be in (0, 90] deg (got " + format_number(background_max_incidence_deg) + ")");
+  p.require(std::isfinite(background_gate_m) && background_gate_m >= 0, "background_gate_m",
+            "must be >= 0 (got " + format_number(background_gate_m) + ")");
+  p.require(std::isfinite(calibration_gate_m) && calibration_gate_m > 0, "calibration_gate_m",
+            "must be > 0 (got " + format_number(calibration_gate_m) + ")");
+  p.require(aspect_bins >= 1 && aspect_bins <= 90, "aspect_bins", "must be in [1, 90] (got " + std::to_string(aspect_bins) + ")");
+  p.require(max_iterations >= 1 && max_iterations <= 1000, "max_iterations",
+            "must be in [1, 1000] (got " + std::to_string(max_iterations) + ")");
+  p.require(std::isfinite(seed_step_deg) && seed_step_deg >= 0.1 && seed_step_deg <= 10, "seed_step_deg",
+            "must be in [0.1, 10] deg (got " + format_number(seed_step_deg) + ")");
+  p.require(starts >= 1 && starts <= 50, "starts", "must be in [1, 50] (got " + std::to_string(starts) + ")");
+  return p.take();
+}
+
+struct AcousticTrilateration::State {
+  AcousticEchoModel model;
+  AcousticCalibration calibration;
+};
+
+AcousticTrilateration::AcousticTrilateration(std::string name, const SensorRig& rig, AcousticTrilaterationOptions options)
+    : name_(std::move(name)), options_(std::move(options)) {
+  std::vector<std::string> problems;
+  for (const auto& p : options_.validate()) problems.push_back(name_ + ": " + p.to_string());
+  if (rig.rangers.empty()) problems.push_back(name_ + ": the rig has no rangers");
+  if (!problems.empty()) throw ConfigError(problems);
+  const EnvironmentMap map = EnvironmentMap::from_pool(options_.environment_map);
+  state_ = std::make_shared<State>(State{AcousticEchoModel(rig, options_, map),
+                                         default_calibration(options_, rig.rangers.size())});
+}
+
+AcousticTrilateration::~AcousticTrilateration() = default;
+AcousticTrilateration::AcousticTrilateration(const AcousticTrilateration&) = default;
+
+const AcousticCalibration& AcousticTrilateration::calibration() const { return state_->calibration; }
+
+std::unique_ptr<Estimator> AcousticTrilateration::clone() const { return std::make_unique<AcousticTrilateration>(*this); }
+
+Estimate AcousticTrilateration::estimate_impl(const Observation& obs) { return solve(obs, nullptr); }
+
+Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes) const {
+  const AcousticEchoModel& model = state_->model;
+  const AcousticCalibration& cal = state_->calibration;
+  std::vector<EchoClass> classes;
+  if (auto why = model.classify(*obs.ranges, classes)) return Estimate::invalid(*why);
+  const Eigen::VectorXd& ranges = obs.ranges->range_m;
+  const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
+  if (candidates < 2)
+    return Estimate::invalid(std::to_string(candidates) + " echo(es) not explained by the background: the leader needs 2 beams");
+
+  const auto starts = seed_positions(model, ranges, classes);
+  std::vector<HeadingFit> fits;
+  for (double h : options_.heading_hypotheses_deg) {
+    HeadingFit f = fit_heading(model, cal, ranges, classes, h * kDeg, starts, false);
+    if (f.solved) fits.push_back(std::move(f));
+  }
+  if (fits.empty()) return Estimate::invalid("fewer than 2 echoes fit one leader pose");
+  const auto best = std::min_element(fits.begin(), fits.end(), [](const auto& a, const auto& b) { return a.score < b.score; });
+  if (target_echoes) *target_echoes = best->target_echoes;
+  if (best->target_echoes == 2 && best->cone_violations > 0)
+    return Estimate::invalid("two beams on the leader and the beam cones contradict the fit");
+
+  // Posterior over the heading hypotheses (uniform prior); the position is their mixture.
+  std::vector<double> w;
+  double wsum = 0;
+  for (const auto& f : fits) wsum += w.emplace_back(std::exp(-(f.score - best->score)));
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    w[k] /= wsum;
+    if (w[k] < 1e-4) w[k] = 0.0;
+  }
+  wsum = 0;
+  for (double x : w) wsum += x;
+  for (std::size_t k = 0; k < fits.size(); ++k) mean += (w[k] /= wsum) * fits[k].xy;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    if (w[k] == 0.0) continue;
+    if (!heading_fit_covariance(model, fits[k])) return Estimate::invalid("the fit's covariance is rank-deficient");
+    const Eigen::Vector2d d = fits[k].xy - mean;
+    cov += w[k] * (fits[k].covariance_m2 + d * d.transpose());
+  }
+  cov *= best->target_echoes >= 3 ? cal.covariance_scale : cal.covariance_scale_two_beams;
+  cov = 0.5 * (cov + cov.transpose());
+  if (!cov.allFinite() || cov.determinant() <= 0 || cov(0, 0) <= 0)
+    return Estimate::invalid("the fit's covariance is not positive definite");
+
+  Estimate e;
+  e.valid = true;
+  e.position_world_m = mean;
+  e.covariance_m2 = cov;
+  std::array<double, 3> p = {0.0, 0.0, 0.0};
+  bool all_classes = false;
+  {
+    std::array<bool, 3> seen = {false, false, false};
+    for (std::size_t k = 0; k < fits.size(); ++k) {
+      const auto d = static_cast<std::size_t>(direction_of_heading(fits[k].heading_rad));
+      p[d] += w[k];
+      seen[d] = true;
+    }
+    all_classes = seen[0] && seen[1] && seen[2];
+  }
+  if (options_.direction_from_heading && all_classes) e.direction_prob = p;
+  e.d = e.direction_prob[2] + 0.5 * e.direction_prob[1];
+  const auto top = std::max_element(w.begin(), w.end());
+  if (*top >= 0.9) e.heading_rad = fits[static_cast<std::size_t>(top - w.begin())].heading_rad;
+  return e;
+}
+
+void AcousticTrilateration::fit(const LabelledSource& train) {
+  if (!options_.calibrate) return;
+  auto state = std::make_shared<State>(*state_);
+  state->calibration = calibrate_echoes(state->model, train, state->calibration);
+  state_ = state;  // copies made before fit() keep their calibration
+  state->calibration.covariance_scale = 1.0;
+  state->calibration.covariance_scale_two_beams = 1.0;
+  if (options_.calibrate_covariance && state->calibration.echoes_used > 0) {
+    // Squared Mahalanobis errors of the unscaled covariance on the training split.
+    std::vector<double> d3, d2;
+    train.for_each([&](const Observation& obs, const GroundTruth& truth) {
+      if (!obs.ranges) return;
+      int n = 0;
+      Estimate e;
+      try {
+        e = solve(obs, &n);
+      } catch (const std::exception&) {
+        return;
+      }
+      if (!e.valid) return;
+      const Eigen::Vector2d err = e.position_world_m - Eigen::Vector2d(truth.x_m, truth.y_m);
+      (n >= 3 ? d3 : d2).push_back(err.dot(e.covariance_m2.inverse() * err));
+    });
+    state->calibration.covariance_scale = coverage_scale(d3);
+    state->calibration.covariance_scale_two_beams = coverage_scale(d2);
+  }
+}
+
+void register_acoustic_trilateration(EstimatorRegistry& registry) {
+  registry.add("acoustic_trilateration",
+               "robust least squares (Ceres) over the leader's position from the rangers' echoes, with a hull model, "
+               "background gating and beam cones",
+               [](const EstimatorSpec& spec) -> std::unique_ptr<Estimator> {
+                 if (spec.rig == nullptr) throw ConfigError({spec.source + ": " + spec.path + ": the estimator needs a rig"});
+                 auto o = config::load<AcousticTrilaterationOptions>(spec.options, spec.source, spec.path);
+                 return std::make_unique<AcousticTrilateration>(spec.name, *spec.rig, std::move(o));
+               });
+}
+
+}  // namespace trifuse::geometry
