@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <cstdio>
-#include <cstdlib>
 
 #include <ceres/covariance.h>
 #include <ceres/loss_function.h>
@@ -277,7 +275,6 @@ HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration
     ranked.emplace_back(f.score, std::move(f));
   }
   std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  if (std::getenv("ACOUSTIC_TRACE")) std::printf(" heading %.0f: %zu seeds, %zu ranked\n", heading * 180 / M_PI, seeds.size(), ranked.size());
   HeadingFit best;
   best.heading_rad = heading;
   best.score = std::numeric_limits<double>::infinity();
@@ -291,9 +288,6 @@ HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration
     if (near) continue;
     tried.push_back(start.xy);
     HeadingFit f = refine(model, cal, ranges, classes, start);
-    if (std::getenv("ACOUSTIC_TRACE"))
-      std::printf("  start (%.3f %.3f) score %.2f -> solved %d (%.3f %.3f) score %.2f\n", start.xy.x(), start.xy.y(),
-                   start.score, f.solved, f.xy.x(), f.xy.y(), f.score);
     if (f.solved && f.score < best.score) best = std::move(f);
   }
   if (best.solved && covariance) heading_fit_covariance(model, best);
