@@ -10,10 +10,19 @@ namespace trifuse::geometry {
 namespace {
 
 // One training echo attributed to the leader.
+struct Group {
+  int ranger = 0;
+  bool body = true;
+  int heading_index = -1;
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+  double heading_rad = 0.0;
+};
+
 struct Sample {
   int ranger = 0;
   bool body = true;
   int bin = 0;
+  double aspect_rad = 0.0;
   double resid_m = 0.0;  ///< reading - model range at the true pose (uncorrected)
   double range_m = 0.0;
   std::size_t group = 0;  ///< (case, ranger, part)
@@ -36,7 +45,8 @@ double mad_sd(const std::vector<double>& v) {
   return 1.4826 * median(d);
 }
 
-std::vector<Sample> collect(const AcousticEchoModel& model, const LabelledSource& train, int bins) {
+std::vector<Sample> collect(const AcousticEchoModel& model, const LabelledSource& train, int bins,
+                            std::vector<Group>& group_info) {
   const AcousticCalibration none = default_calibration(model.options(), model.beams().size());
   std::vector<Sample> out;
   std::map<std::tuple<std::string, int, int>, std::size_t> groups;
@@ -55,10 +65,13 @@ std::vector<Sample> collect(const AcousticEchoModel& model, const LabelledSource
       s.body = is_body_part(a->part);
       const double aspect = aspect_rad(model.beams()[i].origin_world_m, xy.x(), xy.y(), truth.heading_rad);
       s.bin = std::clamp(static_cast<int>(aspect / (M_PI / 2) * bins), 0, bins - 1);
+      s.aspect_rad = aspect;
       s.resid_m = r - a->model_range_m;
       s.range_m = r;
-      const auto key = std::make_tuple(obs.source, ri, static_cast<int>(a->part));
-      s.group = groups.emplace(key, groups.size()).first->second;
+      const auto key = std::make_tuple(obs.source, ri, s.body ? 0 : 1);
+      const auto [it, added] = groups.emplace(key, groups.size());
+      s.group = it->second;
+      if (added) group_info.push_back(Group{ri, s.body, model.heading_index(truth.heading_rad), xy, truth.heading_rad});
       out.push_back(s);
     }
   });
@@ -94,17 +107,37 @@ void fit_offsets(const std::vector<Sample>& samples, AcousticCalibration& cal) {
   if (post.size() >= 10) cal.post_bias_m = median(post);
 }
 
+// The median residual (after the global corrections) of each (case, ranger, body/post) group,
+// recorded at the case's position and heading for the kernel-smoothed local offsets.
+void fit_local_offsets(const AcousticEchoModel& model, const std::vector<Sample>& samples,
+                       const std::vector<Group>& groups, AcousticCalibration& cal) {
+  cal.local_offsets.clear();
+  if (model.options().local_offset_bandwidth_m <= 0) return;
+  std::vector<std::vector<double>> resid(groups.size());
+  for (const Sample& s : samples) {
+    const Group& g = groups[s.group];
+    const HullPart part = g.body ? HullPart::kHull : HullPart::kPostPort;
+    resid[s.group].push_back(s.resid_m - model.global_correction_m(s.ranger, part, s.aspect_rad, cal));
+  }
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    if (resid[k].size() < 3 || groups[k].heading_index < 0) continue;
+    cal.local_offsets.push_back(LocalEchoOffset{groups[k].ranger, groups[k].heading_index, groups[k].body, groups[k].xy.x(),
+                                                groups[k].xy.y(), median(resid[k]), resid[k].size()});
+  }
+}
+
 // Noise SD = a + b r from the spread within each (case, ranger, part) group; the model error
-// from the spread of the groups' medians beyond what the noise explains.
-void fit_noise(const std::vector<Sample>& samples, AcousticCalibration& cal) {
-  std::size_t groups = 0;
-  for (const Sample& s : samples) groups = std::max(groups, s.group + 1);
+// from the spread of the groups' medians beyond what the noise explains, each group corrected
+// without its own local offset (what a leader at a new position meets).
+void fit_noise(const AcousticEchoModel& model, const std::vector<Sample>& samples, const std::vector<Group>& group_info,
+               AcousticCalibration& cal) {
+  const std::size_t groups = group_info.size();
   std::vector<std::vector<double>> resid(groups), range(groups);
   for (const Sample& s : samples) {
-    const double corr = s.body ? cal.ranger_bias_m[static_cast<std::size_t>(s.ranger)] +
-                                     cal.aspect_offset_m[static_cast<std::size_t>(s.bin)]
-                               : cal.post_bias_m;
-    resid[s.group].push_back(s.resid_m - corr);
+    const Group& g = group_info[s.group];
+    const HullPart part = g.body ? HullPart::kHull : HullPart::kPostPort;
+    const double c = model.correction_m(s.ranger, part, s.aspect_rad, g.xy, g.heading_rad, cal, &g.xy);
+    resid[s.group].push_back(s.resid_m - c);
     range[s.group].push_back(s.range_m);
   }
   double sw = 0, sr = 0, ss = 0, srr = 0, srs = 0, excess = 0;
@@ -135,11 +168,13 @@ AcousticCalibration calibrate_echoes(const AcousticEchoModel& model, const Label
                                      const AcousticCalibration& start) {
   AcousticCalibration cal = start;
   const int bins = static_cast<int>(cal.aspect_offset_m.size());
-  const auto samples = collect(model, train, bins);
+  std::vector<Group> groups;
+  const auto samples = collect(model, train, bins, groups);
   cal.echoes_used = samples.size();
   if (samples.empty()) return cal;  // nothing to learn from: keep the defaults
   fit_offsets(samples, cal);
-  fit_noise(samples, cal);
+  fit_local_offsets(model, samples, groups, cal);
+  fit_noise(model, samples, groups, cal);
   return cal;
 }
 

@@ -77,7 +77,37 @@ double AcousticEchoModel::sigma_m(double r, const AcousticCalibration& cal) cons
   return std::sqrt(noise * noise + cal.noise.model_error_m * cal.noise.model_error_m);
 }
 
-double AcousticEchoModel::correction_m(int ranger, HullPart part, double aspect, const AcousticCalibration& cal) const {
+int AcousticEchoModel::heading_index(double heading) const {
+  const auto& h = options_.heading_hypotheses_deg;
+  for (std::size_t k = 0; k < h.size(); ++k)
+    if (std::abs(std::remainder(heading - h[k] * kDeg, 2 * M_PI)) < 1.0 * kDeg) return static_cast<int>(k);
+  return -1;
+}
+
+double AcousticEchoModel::correction_m(int ranger, HullPart part, double aspect, const Eigen::Vector2d& xy,
+                                       double heading, const AcousticCalibration& cal, const Eigen::Vector2d* exclude) const {
+  const double global = global_correction_m(ranger, part, aspect, cal);
+  const double bw = options_.local_offset_bandwidth_m;
+  if (bw <= 0 || cal.local_offsets.empty()) return global;
+  const int h = heading_index(heading);
+  if (h < 0) return global;
+  const bool body = is_body_part(part);
+  const double cut2 = 9.0 * bw * bw;
+  double sw = options_.local_offset_prior_weight, swm = 0.0;
+  for (const LocalEchoOffset& o : cal.local_offsets) {
+    if (o.ranger != ranger || o.heading_index != h || o.body != body) continue;
+    const double dx = o.x_m - xy.x(), dy = o.y_m - xy.y();
+    const double d2 = dx * dx + dy * dy;
+    if (d2 > cut2) continue;
+    if (exclude && std::abs(o.x_m - exclude->x()) < 1e-9 && std::abs(o.y_m - exclude->y()) < 1e-9) continue;
+    const double w = std::exp(-0.5 * d2 / (bw * bw));
+    sw += w;
+    swm += w * o.offset_m;
+  }
+  return global + swm / sw;
+}
+
+double AcousticEchoModel::global_correction_m(int ranger, HullPart part, double aspect, const AcousticCalibration& cal) const {
   if (!is_body_part(part)) return cal.post_bias_m;
   double c = ranger < static_cast<int>(cal.ranger_bias_m.size()) ? cal.ranger_bias_m[static_cast<std::size_t>(ranger)] : 0.0;
   const auto& t = cal.aspect_offset_m;
@@ -114,11 +144,14 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   const double aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), heading);
   std::optional<EchoAssociation> best;
   double best_err = gate;
+  double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind
   for (int k = 0; k < part_count(options_.hull); ++k) {
     const auto part = static_cast<HullPart>(k);
     if (part_off_axis_rad(ranger, part, xy, heading) > b.half_angle_rad + margin) continue;
     const double model = part_range_m(ranger, part, xy, heading);
-    const double corrected = range_m - correction_m(ranger, part, aspect, cal);
+    double& c = corr[is_body_part(part) ? 0 : 1];
+    if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
+    const double corrected = range_m - c;
     const double err = std::abs(corrected - model);
     if (err <= best_err) {
       best_err = err;

@@ -54,8 +54,15 @@ class AcousticEchoModel {
 
   /// Total SD [m] of an echo at range r: noise(r) and model error in quadrature.
   double sigma_m(double range_m, const AcousticCalibration& cal) const;
-  /// Correction [m] (bias) of ranger i's echo off `part` seen at `aspect_rad`.
-  double correction_m(int ranger, HullPart part, double aspect_rad, const AcousticCalibration& cal) const;
+  /// Correction [m] (bias) of ranger i's echo off `part` seen at `aspect_rad`, for a leader at `xy`
+  /// with heading `heading_rad`: global biases plus the kernel-smoothed local offsets. `exclude_x/y`
+  /// leave out the local offsets recorded at that position (leave-one-out in fit()).
+  double correction_m(int ranger, HullPart part, double aspect_rad, const Eigen::Vector2d& xy, double heading_rad,
+                      const AcousticCalibration& cal, const Eigen::Vector2d* exclude = nullptr) const;
+  /// Global part of the correction only (per-ranger bias, aspect table, post bias).
+  double global_correction_m(int ranger, HullPart part, double aspect_rad, const AcousticCalibration& cal) const;
+  /// Index of the heading hypothesis within 1 deg of `heading_rad`, or -1.
+  int heading_index(double heading_rad) const;
 
   /// The part within ranger i's cone whose (corrected) range is closest to `range_m`, when it is
   /// within `gate_m` + gate_sigma sigma; std::nullopt when none is.

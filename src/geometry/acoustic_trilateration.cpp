@@ -66,6 +66,15 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
             "must be >= 0 (got " + format_number(background_gate_m) + ")");
   p.require(std::isfinite(calibration_gate_m) && calibration_gate_m > 0, "calibration_gate_m",
             "must be > 0 (got " + format_number(calibration_gate_m) + ")");
+  p.require(std::isfinite(local_offset_bandwidth_m) && local_offset_bandwidth_m >= 0 && local_offset_bandwidth_m <= 2,
+            "local_offset_bandwidth_m", "must be in [0, 2] m (got " + format_number(local_offset_bandwidth_m) + ")");
+  p.require(std::isfinite(local_offset_prior_weight) && local_offset_prior_weight > 0, "local_offset_prior_weight",
+            "must be > 0 (got " + format_number(local_offset_prior_weight) + ")");
+  for (std::size_t i = 0; i < covariance_range_edges_m.size(); ++i)
+    p.require(std::isfinite(covariance_range_edges_m[i]) && covariance_range_edges_m[i] > 0 &&
+                  (i == 0 || covariance_range_edges_m[i] > covariance_range_edges_m[i - 1]),
+              "covariance_range_edges_m[" + std::to_string(i) + "]",
+              "must be > 0 and increasing (got " + format_number(covariance_range_edges_m[i]) + ")");
   p.require(aspect_bins >= 1 && aspect_bins <= 90, "aspect_bins", "must be in [1, 90] (got " + std::to_string(aspect_bins) + ")");
   p.require(max_iterations >= 1 && max_iterations <= 1000, "max_iterations",
             "must be in [1, 1000] (got " + std::to_string(max_iterations) + ")");
@@ -97,6 +106,12 @@ AcousticTrilateration::AcousticTrilateration(const AcousticTrilateration&) = def
 const AcousticCalibration& AcousticTrilateration::calibration() const { return state_->calibration; }
 
 std::unique_ptr<Estimator> AcousticTrilateration::clone() const { return std::make_unique<AcousticTrilateration>(*this); }
+
+std::size_t AcousticTrilateration::range_band(double range_m) const {
+  std::size_t k = 0;
+  while (k < options_.covariance_range_edges_m.size() && range_m >= options_.covariance_range_edges_m[k]) ++k;
+  return std::min(k, state_->calibration.covariance_scale.size() - 1);
+}
 
 Estimate AcousticTrilateration::estimate_impl(const Observation& obs) { return solve(obs, nullptr); }
 
@@ -141,7 +156,8 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
     const Eigen::Vector2d d = fits[k].xy - mean;
     cov += w[k] * (fits[k].covariance_m2 + d * d.transpose());
   }
-  cov *= best->target_echoes >= 3 ? cal.covariance_scale : cal.covariance_scale_two_beams;
+  const double range = (mean - model.beams().front().origin_world_m.head<2>()).norm();
+  cov *= best->target_echoes >= 3 ? cal.covariance_scale[range_band(range)] : cal.covariance_scale_two_beams;
   cov = 0.5 * (cov + cov.transpose());
   if (!cov.allFinite() || cov.determinant() <= 0 || cov(0, 0) <= 0)
     return Estimate::invalid("the fit's covariance is not positive definite");
@@ -173,11 +189,13 @@ void AcousticTrilateration::fit(const LabelledSource& train) {
   auto state = std::make_shared<State>(*state_);
   state->calibration = calibrate_echoes(state->model, train, state->calibration);
   state_ = state;  // copies made before fit() keep their calibration
-  state->calibration.covariance_scale = 1.0;
+  const std::size_t bands = options_.covariance_range_edges_m.size() + 1;
+  state->calibration.covariance_scale.assign(bands, 1.0);
   state->calibration.covariance_scale_two_beams = 1.0;
   if (options_.calibrate_covariance && state->calibration.echoes_used > 0) {
     // Squared Mahalanobis errors of the unscaled covariance on the training split.
-    std::vector<double> d3, d2;
+    std::vector<std::vector<double>> d3(bands);
+    std::vector<double> d2;
     train.for_each([&](const Observation& obs, const GroundTruth& truth) {
       if (!obs.ranges) return;
       int n = 0;
@@ -189,9 +207,11 @@ void AcousticTrilateration::fit(const LabelledSource& train) {
       }
       if (!e.valid) return;
       const Eigen::Vector2d err = e.position_world_m - Eigen::Vector2d(truth.x_m, truth.y_m);
-      (n >= 3 ? d3 : d2).push_back(err.dot(e.covariance_m2.inverse() * err));
+      const double m2 = err.dot(e.covariance_m2.inverse() * err);
+      const double range = (e.position_world_m - state->model.beams().front().origin_world_m.head<2>()).norm();
+      (n >= 3 ? d3[range_band(range)] : d2).push_back(m2);
     });
-    state->calibration.covariance_scale = coverage_scale(d3);
+    for (std::size_t k = 0; k < bands; ++k) state->calibration.covariance_scale[k] = coverage_scale(d3[k]);
     state->calibration.covariance_scale_two_beams = coverage_scale(d2);
   }
 }

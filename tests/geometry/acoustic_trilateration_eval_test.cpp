@@ -146,9 +146,12 @@ void evaluate(const char* title, const SensorRig& rig, const std::vector<Frame>&
       oracle[h]->fit(Source(train));
     }
   const auto& c = est.calibration();
-  std::printf("\n== %s: train %zu, test %zu; noise %.4f + %.5f r, model error %.4f, cov x%.2f / x%.2f, post bias %.4f\n",
+  std::printf("\n== %s: train %zu, test %zu; noise %.4f + %.5f r, model error %.4f, cov x%.2f (2 beams), post bias %.4f\n",
               title, train.size(), test.size(), c.noise.sigma_floor_m, c.noise.sigma_per_m, c.noise.model_error_m,
-              c.covariance_scale, c.covariance_scale_two_beams, c.post_bias_m);
+              c.covariance_scale_two_beams, c.post_bias_m);
+  std::printf("   covariance scale per range band:");
+  for (double x : c.covariance_scale) std::printf(" %.2f", x);
+  std::printf("\n");
   std::printf("   ranger bias mm:");
   for (double b : c.ranger_bias_m) std::printf(" %.2f", 1000 * b);
   std::printf("; aspect offset mm:");

@@ -58,6 +58,9 @@ struct AcousticTrilaterationOptions {
   double calibration_gate_m = 0.03;     ///< training echoes this close to the truth's model are the leader's
   int aspect_bins = 9;                  ///< bins of the aspect-dependent echo offset over 0..90 deg
   bool calibrate_covariance = true;     ///< fit() scales the covariance so the training coverage is 95 %
+  std::vector<double> covariance_range_edges_m = {1.0, 2.0};  ///< range bands of the covariance calibration
+  double local_offset_bandwidth_m = 0.1;  ///< kernel width of the local echo offsets (0: none)
+  double local_offset_prior_weight = 0.2; ///< kernel weight of "no local offset" (shrinks sparse estimates)
   bool direction_from_heading = true;   ///< direction probabilities from the heading posterior
   int max_iterations = 25;              ///< Ceres iterations per solve
   int starts = 3;                       ///< distinct starting positions refined per heading hypothesis
@@ -85,6 +88,9 @@ struct AcousticTrilaterationOptions {
     v("calibration_gate_m", calibration_gate_m, "training echoes within this of the truth's model are used [m]");
     v("aspect_bins", aspect_bins, "bins of the aspect-dependent echo offset over 0..90 deg");
     v("calibrate_covariance", calibrate_covariance, "fit() scales the covariance to 95 % training coverage");
+    v("covariance_range_edges_m", covariance_range_edges_m, "edges of the range bands calibrated apart [m]");
+    v("local_offset_bandwidth_m", local_offset_bandwidth_m, "kernel width of the calibrated local echo offsets, 0: none [m]");
+    v("local_offset_prior_weight", local_offset_prior_weight, "kernel weight of a zero local offset");
     v("direction_from_heading", direction_from_heading, "direction probabilities from the heading posterior");
     v("max_iterations", max_iterations, "Ceres iterations per solve");
     v("starts", starts, "distinct starting positions refined per heading hypothesis");
@@ -92,13 +98,28 @@ struct AcousticTrilaterationOptions {
   }
 };
 
+/// One calibrated local echo offset: what the echoes of one ranger off one kind of part (body or
+/// post) read beyond the model for a leader at (x, y) with one of the heading hypotheses.
+struct LocalEchoOffset {
+  int ranger = 0;
+  int heading_index = 0;  ///< index into heading_hypotheses_deg
+  bool body = true;       ///< body (hull, thrusters) or frame post
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double offset_m = 0.0;  ///< median residual after the global corrections
+  std::size_t count = 0;
+};
+
 /// What fit() learned (or the defaults before it ran).
 struct AcousticCalibration {
   std::vector<double> ranger_bias_m;      ///< per ranger (rig order): mean reading - model, body echoes
   double post_bias_m = 0.0;               ///< the same for post echoes
   std::vector<double> aspect_offset_m;    ///< per aspect bin: offset of the body echo beyond the model
+  std::vector<LocalEchoOffset> local_offsets;  ///< kernel-smoothed over position at estimate time
   AcousticNoiseOptions noise;             ///< calibrated noise model
-  double covariance_scale = 1.0;          ///< multiplies the solver's covariance (3 or more beams on the leader)
+  /// Multiplies the solver's covariance, per band of the leader's range from the head
+  /// (covariance_range_edges_m), where three or more beams hear the leader.
+  std::vector<double> covariance_scale = {1.0};
   double covariance_scale_two_beams = 1.0;  ///< the same where only two beams hear the leader
   std::size_t echoes_used = 0;            ///< training echoes the calibration rests on
 };
@@ -125,6 +146,8 @@ class AcousticTrilateration : public Estimator {
   struct State;
   /// estimate_impl(), also reporting how many echoes the chosen fit explains.
   Estimate solve(const Observation& obs, int* target_echoes) const;
+  /// Index of the covariance-calibration range band of a leader `range_m` from the head.
+  std::size_t range_band(double range_m) const;
   std::string name_;
   AcousticTrilaterationOptions options_;
   std::shared_ptr<State> state_;  ///< rig beams, background, calibration (copied on fit)
