@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 namespace trifuse::geometry {
 
@@ -20,18 +19,21 @@ Eigen::Vector3d tilt(const Eigen::Vector3d& axis, const Eigen::Vector3d& u, cons
   return (std::cos(theta) * axis + std::sin(theta) * (std::cos(phi) * u + std::sin(phi) * v)).normalized();
 }
 
-// Incidence [rad] of the ray `d` at its hit point, from the normal spanned by two probe rays.
-std::optional<double> incidence_rad(const EnvironmentMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                    double t, double probe_rad, double max_range) {
+// True when the surface the ray `d` meets at range t faces the ranger within `max_inc_rad` of
+// normal incidence. Four probe rays tilted by `probe_rad` about the ray must land within the range
+// change such a surface allows (t * probe * tan(incidence)), plus the voxel quantization. A grazing
+// surface (floor, side walls, the water surface from below) or an edge moves the probes' ranges
+// far more.
+bool faces_ranger(const EnvironmentMap& map, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t, double probe_rad,
+                  double max_inc_rad, double max_range) {
   Eigen::Vector3d u, v;
   orthonormal_basis(d, u, v);
-  const Eigen::Vector3d d1 = tilt(d, u, v, probe_rad, 0.0), d2 = tilt(d, u, v, probe_rad, M_PI / 2);
-  const auto t1 = map.cast_ray(o, d1, max_range), t2 = map.cast_ray(o, d2, max_range);
-  if (!t1 || !t2) return std::nullopt;
-  const Eigen::Vector3d p0 = o + t * d, p1 = o + *t1 * d1, p2 = o + *t2 * d2;
-  const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
-  if (n.norm() < 1e-12) return std::nullopt;
-  return std::acos(std::min(1.0, std::abs(n.normalized().dot(d))));
+  const double allowed = 1.5 * t * std::tan(probe_rad) * std::tan(max_inc_rad) + map.resolution_m();
+  for (double phi : {0.0, M_PI / 2, M_PI, 1.5 * M_PI}) {
+    const auto tp = map.cast_ray(o, tilt(d, u, v, probe_rad, phi), max_range);
+    if (!tp || std::abs(*tp - t) > allowed) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -59,8 +61,7 @@ std::vector<BeamBackground> predict_beam_backgrounds(const EnvironmentMap& map, 
     for (const Eigen::Vector3d& d : cone_directions(axis, r.half_angle_deg * M_PI / 180.0, s.rings)) {
       const auto t = map.cast_ray(o, d, r.max_range_m);
       if (!t || *t < r.min_range_m) continue;
-      const auto inc = incidence_rad(map, o, d, *t, probe, r.max_range_m + 1.0);
-      if (!inc || *inc > max_inc) continue;
+      if (!faces_ranger(map, o, d, *t, probe, max_inc, r.max_range_m + 1.0)) continue;
       // The first echo of a surface seen over a spread of rays is its nearest audible point.
       bg.nearest_m = std::min(bg.nearest_m, *t);
       bg.farthest_m = std::max(bg.farthest_m, *t);

@@ -25,7 +25,7 @@ struct BeamBackground {
 struct BeamBackgroundSampling {
   int rings = 6;                   ///< rings of rays from the axis to the cone's edge (ring k has 6k rays)
   double max_incidence_deg = 30;   ///< a surface is heard when the ray meets it within this of its normal
-  double normal_probe_deg = 2.0;   ///< angular offset of the two probe rays that estimate a surface normal
+  double normal_probe_deg = 2.0;   ///< tilt of the four probe rays that test a surface's incidence
 };
 
 /// One BeamBackground per ranger of `rig` (rig order).

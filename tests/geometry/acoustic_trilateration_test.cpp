@@ -1,0 +1,188 @@
+// acoustic_trilateration on synthetic ranges from the test's own simple geometry: a leader whose
+// tail is a flat disc facing the follower, heard by the beams whose cone holds it, the end wall
+// (3.5 m ahead) heard by the others.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "geometry/acoustic_echo_model.hpp"
+#include "trifuse/core/error.hpp"
+#include "trifuse/geometry/acoustic_trilateration.hpp"
+#include "trifuse/geometry/geometry_estimators.hpp"
+
+namespace trifuse::geometry {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The test's leader: a vertical disc of radius 5.5 cm at the head's depth, facing -y (heading 0).
+double disc_range(const Eigen::Vector3d& s, const Eigen::Vector2d& centre, double z) {
+  const double lateral = std::max(0.0, std::abs(std::hypot(s.x() - centre.x(), s.z() - z)) - 0.055);
+  return std::hypot(centre.y() - s.y(), lateral);
+}
+
+struct Scene {
+  SensorRig rig = SensorRig::paper_default();
+  // Ranges for a leader at `xy` (heading 0): the disc where it is inside the cone, else the end wall.
+  Observation observe(const Eigen::Vector2d& xy, std::vector<bool>* heard = nullptr) const {
+    const Eigen::Isometry3d T = rig.T_world_head_iso();
+    const double z = T.translation().z();
+    Observation obs;
+    RangeReadings r;
+    r.range_m.resize(static_cast<Eigen::Index>(rig.rangers.size()));
+    r.age_s = Eigen::VectorXd::Zero(r.range_m.size());
+    for (std::size_t i = 0; i < rig.rangers.size(); ++i) {
+      const Eigen::Vector3d s = T * rig.rangers[i].position_head_m, a = T.linear() * rig.rangers[i].axis_head();
+      const Eigen::Vector3d nearest(std::clamp(s.x(), xy.x() - 0.055, xy.x() + 0.055), xy.y(), z);
+      const double off = std::acos((nearest - s).normalized().dot(a)) * 180 / M_PI;
+      const bool in = off <= rig.rangers[i].half_angle_deg - 1.0;
+      r.range_m[static_cast<Eigen::Index>(i)] = in ? disc_range(s, xy, z) : 4.0 - s.y();
+      if (heard) heard->push_back(in);
+    }
+    obs.ranges = r;
+    return obs;
+  }
+};
+
+AcousticTrilaterationOptions straight_only() {
+  AcousticTrilaterationOptions o;
+  o.heading_hypotheses_deg = {0.0};
+  return o;
+}
+
+TEST(AcousticTrilateration, RecoversALeaderHeardByThreeBeams) {
+  Scene scene;
+  AcousticTrilateration est("acoustic", scene.rig, straight_only());
+  for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(1.1, 2.9)}) {
+    std::vector<bool> heard;
+    const Estimate e = est.estimate(scene.observe(truth, &heard));
+    ASSERT_GE(std::count(heard.begin(), heard.end(), true), 3) << truth.transpose();
+    ASSERT_TRUE(e.valid) << e.invalid_reason;
+    EXPECT_LT((e.position_world_m - truth).norm(), 0.03) << "truth " << truth.transpose() << " got " << e.position_world_m.transpose();
+    EXPECT_TRUE(e.covariance_m2.allFinite());
+    EXPECT_NEAR(e.covariance_m2(0, 1), e.covariance_m2(1, 0), 1e-15);
+    EXPECT_GT(e.covariance_m2.determinant(), 0.0);
+    EXPECT_GT(e.covariance_m2(0, 0), 0.0);
+    // One heading hypothesis carries no evidence about the direction: uniform, d = 0.5.
+    EXPECT_NEAR(e.direction_prob[0], 1.0 / 3, 1e-12);
+    EXPECT_NEAR(e.d, 0.5, 1e-12);
+  }
+}
+
+TEST(AcousticTrilateration, WithEveryHeadingHypothesisTheEstimateStaysNearAndHonest) {
+  Scene scene;
+  AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  const Eigen::Vector2d truth(0.95, 2.0);
+  const Estimate e = est.estimate(scene.observe(truth));
+  ASSERT_TRUE(e.valid) << e.invalid_reason;
+  const Eigen::Vector2d err = e.position_world_m - truth;
+  EXPECT_LT(err.norm(), 0.25);
+  EXPECT_LT(err.dot(e.covariance_m2.inverse() * err), 13.8);  // inside the 99.9 % ellipse
+  EXPECT_NEAR(e.direction_prob[0] + e.direction_prob[1] + e.direction_prob[2], 1.0, 1e-9);
+  EXPECT_NEAR(e.d, e.direction_prob[2] + 0.5 * e.direction_prob[1], 1e-12);
+}
+
+TEST(AcousticTrilateration, EchoesMatchingTheBackgroundAreGated) {
+  Scene scene;
+  const AcousticEchoModel model(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  RangeReadings r;
+  r.range_m = Eigen::Vector4d(3.5, 1.5, 0.05, kNaN);
+  r.age_s = Eigen::Vector4d::Zero();
+  std::vector<EchoClass> classes;
+  ASSERT_FALSE(model.classify(r, classes).has_value());
+  EXPECT_EQ(classes[0], EchoClass::kBackground);   // the end wall
+  EXPECT_EQ(classes[1], EchoClass::kCandidate);
+  EXPECT_EQ(classes[2], EchoClass::kOutOfLimits);  // inside the blind zone
+  EXPECT_EQ(classes[3], EchoClass::kNoEcho);
+  for (const AcousticBeam& b : model.beams()) EXPECT_NEAR(b.background.nearest_m, 3.5, 0.03);
+
+  // The estimate does not move when a beam that hears the wall hears it a little differently.
+  AcousticTrilateration est("acoustic", scene.rig, straight_only());
+  const Eigen::Vector2d truth(0.95, 2.0);
+  Observation obs = scene.observe(truth);
+  ASSERT_NEAR(obs.ranges->range_m[3], 3.5, 1e-9);  // a3 hears the wall
+  const Estimate a = est.estimate(obs);
+  obs.ranges->range_m[3] = 3.53;
+  const Estimate b = est.estimate(obs);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_NEAR((a.position_world_m - b.position_world_m).norm(), 0.0, 1e-9);
+}
+
+TEST(AcousticTrilateration, ZeroOrOneBeamOnTheLeaderIsInvalid) {
+  Scene scene;
+  AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  Observation obs = scene.observe({1.0, 1.5});
+  obs.ranges->range_m = Eigen::Vector4d(3.5, 3.5, 3.5, 3.5);
+  Estimate e = est.estimate(obs);
+  EXPECT_FALSE(e.valid);
+  EXPECT_NE(e.invalid_reason.find("0 echo"), std::string::npos) << e.invalid_reason;
+  obs.ranges->range_m = Eigen::Vector4d(3.5, 1.0, kNaN, 3.5);
+  e = est.estimate(obs);
+  EXPECT_FALSE(e.valid);
+  EXPECT_NE(e.invalid_reason.find("1 echo"), std::string::npos) << e.invalid_reason;
+}
+
+TEST(AcousticTrilateration, BrokenReadingsGiveAnInvalidEstimateWithAReason) {
+  Scene scene;
+  AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  const auto with = [&](Eigen::VectorXd ranges, Eigen::VectorXd ages) {
+    Observation obs;
+    obs.ranges = RangeReadings{std::move(ranges), std::move(ages)};
+    Estimate e;
+    EXPECT_NO_THROW(e = est.estimate(obs));
+    EXPECT_FALSE(e.valid);
+    EXPECT_FALSE(e.invalid_reason.empty());
+    return e.invalid_reason;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_NE(with(Eigen::Vector4d::Constant(kNaN), Eigen::Vector4d::Zero()).find("0 echo"), std::string::npos);
+  EXPECT_NE(with(Eigen::Vector4d(1.0, inf, 1.0, 1.0), Eigen::Vector4d::Zero()).find("infinite"), std::string::npos);
+  EXPECT_NE(with(Eigen::Vector3d(1.0, 1.0, 1.0), Eigen::Vector3d::Zero()).find("expected 4"), std::string::npos);
+  EXPECT_NE(with(Eigen::VectorXd(), Eigen::VectorXd()).find("expected 4"), std::string::npos);
+  EXPECT_NE(with(Eigen::Vector4d(1.0, 1.0, 1.0, 1.0), Eigen::Vector2d::Zero()).find("ages"), std::string::npos);
+  EXPECT_NE(with(Eigen::Vector4d(1.0, 1.0, 1.0, 1.0), Eigen::Vector4d(0, -1, 0, 0)).find("age"), std::string::npos);
+  // Stale readings are ignored, not used.
+  const Eigen::Vector4d old = Eigen::Vector4d::Constant(5.0);
+  EXPECT_NE(with(Eigen::Vector4d(1.2, 1.2, 1.2, 1.2), old).find("0 echo"), std::string::npos);
+  // No acoustic modality at all.
+  const Estimate none = est.estimate(Observation{});
+  EXPECT_FALSE(none.valid);
+  EXPECT_NE(none.invalid_reason.find("acoustic"), std::string::npos);
+}
+
+TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
+  AcousticTrilaterationOptions o;
+  o.hull.hull_diameter_m = -1;
+  o.heading_hypotheses_deg = {0.0, 400.0};
+  o.noise.sigma_floor_m = 0;
+  o.loss_scale_sigma = 0;
+  o.environment_map.resolution_m = 0;
+  o.covariance_range_edges_m = {2.0, 1.0};
+  o.starts = 0;
+  const auto problems = o.validate();
+  std::set<std::string> keys;
+  for (const auto& p : problems) keys.insert(p.key);
+  for (const char* k : {"hull.hull_diameter_m", "heading_hypotheses_deg[1]", "noise.sigma_floor_m", "loss_scale_sigma",
+                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts"})
+    EXPECT_EQ(keys.count(k), 1u) << k;
+  EXPECT_EQ(problems.size(), 7u);
+  EXPECT_TRUE(AcousticTrilaterationOptions{}.validate().empty());
+  EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
+}
+
+TEST(AcousticTrilateration, RegistryBuildsItFromYamlAndRejectsUnknownKeys) {
+  EstimatorRegistry registry;
+  register_geometry_estimators(registry);
+  ASSERT_TRUE(registry.contains("acoustic_trilateration"));
+  const SensorRig rig = SensorRig::paper_default();
+  const auto est = registry.create(YAML::Load("{type: acoustic_trilateration, name: ac, loss: huber, hull: {post_along_m: 0.16}}"),
+                                   rig, "test.yaml");
+  EXPECT_EQ(est->name(), "ac");
+  EXPECT_TRUE(est->required() == Modalities(Modality::kAcoustic));
+  EXPECT_NE(est->clone(), nullptr);
+  EXPECT_THROW(registry.create(YAML::Load("{type: acoustic_trilateration, los: huber}"), rig, "test.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace trifuse::geometry
