@@ -147,8 +147,9 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind
   for (int k = 0; k < part_count(options_.hull); ++k) {
     const auto part = static_cast<HullPart>(k);
-    if (part_off_axis_rad(ranger, part, xy, heading) > b.half_angle_rad + margin) continue;
-    const double model = part_range_m(ranger, part, xy, heading);
+    double q[3];
+    const double model = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, heading, q);
+    if (off_axis_rad(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) > b.half_angle_rad + margin) continue;
     double& c = corr[is_body_part(part) ? 0 : 1];
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
     const double corrected = range_m - c;
@@ -165,9 +166,10 @@ bool AcousticEchoModel::body_inside_cone(int ranger, const Eigen::Vector2d& xy, 
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
   const double margin = options_.cone_margin_deg * kDeg;
   for (HullPart part : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
-    const double r = part_range_m(ranger, part, xy, heading);
+    double q[3];
+    const double r = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, heading, q);
     if (r < b.min_range_m || r > b.max_range_m) continue;
-    if (part_off_axis_rad(ranger, part, xy, heading) < b.half_angle_rad - margin) return true;
+    if (off_axis_rad(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) < b.half_angle_rad - margin) return true;
   }
   return false;
 }
