@@ -95,18 +95,26 @@ endif()
 if(TRIFUSE_WITH_TORCH)
   trifuse_add_layer(learned
     PUBLIC_DEPS trifuse::core
-    PRIVATE_DEPS ${TORCH_LIBRARIES})
+    PRIVATE_DEPS ${TORCH_LIBRARIES} opencv_imgproc)
+  # Private headers (LibTorch modules) live beside the sources, as "learned/xxx.hpp".
+  target_include_directories(trifuse_learned PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 endif()
 trifuse_add_layer(fusion PUBLIC_DEPS trifuse::core)
 set(TRIFUSE_EVAL_ESTIMATOR_LAYERS trifuse::fusion)
 if(TRIFUSE_BUILD_GEOMETRY)
   list(APPEND TRIFUSE_EVAL_ESTIMATOR_LAYERS trifuse::geometry)
 endif()
+if(TRIFUSE_WITH_TORCH)
+  list(APPEND TRIFUSE_EVAL_ESTIMATOR_LAYERS trifuse::learned)
+endif()
 trifuse_add_layer(eval
   PUBLIC_DEPS trifuse::core trifuse::data trifuse::sim ${TRIFUSE_EVAL_ESTIMATOR_LAYERS}
   PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog)
 if(TRIFUSE_BUILD_GEOMETRY)
   target_compile_definitions(trifuse_eval PRIVATE TRIFUSE_HAS_GEOMETRY=1)
+endif()
+if(TRIFUSE_WITH_TORCH)
+  target_compile_definitions(trifuse_eval PRIVATE TRIFUSE_HAS_LEARNED=1)
 endif()
 
 # No estimator may see the simulator (docs/simulator.md): fail the build when a file under

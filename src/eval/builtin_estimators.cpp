@@ -5,12 +5,18 @@
 #if TRIFUSE_HAS_GEOMETRY
 #include "trifuse/geometry/geometry_estimators.hpp"
 #endif
+#if TRIFUSE_HAS_LEARNED
+#include "trifuse/learned/learned_estimators.hpp"
+#endif
 
 namespace trifuse::eval {
 
 void register_builtin_estimators(EstimatorRegistry& registry) {
 #if TRIFUSE_HAS_GEOMETRY
   geometry::register_geometry_estimators(registry);
+#endif
+#if TRIFUSE_HAS_LEARNED
+  learned::register_learned_estimators(registry);
 #endif
   (void)registry;
 }
