@@ -1,0 +1,2 @@
+# Ablation: pressure only, PFEM (Conv1d layers + BiLSTM) and the fusion head.
+modalities: pressure
