@@ -7,6 +7,8 @@ input:
   rangers: 4
   pressure_ports: 9
   pressure_samples: 64         # 64 samples, one every 0.5 s
+  pressure_period_s: 0.5
+  pressure_reduction: decimate # or average: the mean of each 0.5 s (an anti-alias filter)
   pressure_scale_pa: 100.0
   range_scale_m: 4.0
 modalities: optical_acoustic_pressure

@@ -17,6 +17,8 @@ void validate_input(const InputConfig& in, Problems& p) {
             "must be >= 1 (got " + std::to_string(in.pressure_ports) + ")");
   p.require(in.pressure_samples >= 2, "input.pressure_samples",
             "must be >= 2 (got " + std::to_string(in.pressure_samples) + ")");
+  p.require(in.pressure_period_s > 0 && std::isfinite(in.pressure_period_s), "input.pressure_period_s",
+            "must be > 0 (got " + num(in.pressure_period_s) + ")");
   p.require(in.pressure_scale_pa > 0 && std::isfinite(in.pressure_scale_pa), "input.pressure_scale_pa",
             "must be > 0 (got " + num(in.pressure_scale_pa) + ")");
   p.require(in.range_scale_m > 0 && std::isfinite(in.range_scale_m), "input.range_scale_m",

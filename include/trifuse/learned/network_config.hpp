@@ -27,12 +27,20 @@ enum class PressureEncoder { kCnnBilstm, kCnn };
 /// Where the branches meet.
 enum class Fusion { kFeature, kLate };
 
+/// How the rig's pressure samples become the network's window columns.
+enum class PressureReduction {
+  kDecimate,  ///< each column is the latest sample at or before its time
+  kAverage,   ///< each column is the mean of the samples of its period (an anti-alias filter)
+};
+
 /// What the network reads: image size, and the rig's sensor counts it was built for.
 struct InputConfig {
   int size_px = 112;              ///< square input image (224 in the paper)
   int rangers = 4;                ///< range readings (heatmap_and_ranges)
   int pressure_ports = 9;         ///< PFEM input channels
   int pressure_samples = 64;      ///< PFEM sequence length
+  double pressure_period_s = 0.5; ///< time between window columns
+  PressureReduction pressure_reduction = PressureReduction::kDecimate;
   double pressure_scale_pa = 100.0;  ///< relative pressures are divided by this
   double range_scale_m = 4.0;        ///< ranges entering the head are divided by this
 
@@ -42,6 +50,9 @@ struct InputConfig {
     v("rangers", rangers, "number of rangers (range features)");
     v("pressure_ports", pressure_ports, "number of pressure ports (PFEM input channels)");
     v("pressure_samples", pressure_samples, "pressure window length (PFEM sequence length)");
+    v("pressure_period_s", pressure_period_s, "time between pressure window columns [s]");
+    v("pressure_reduction", pressure_reduction,
+      "decimate (latest sample per column) | average (mean over each column's period)");
     v("pressure_scale_pa", pressure_scale_pa, "relative pressures are divided by this [Pa]");
     v("range_scale_m", range_scale_m, "ranges entering the fusion head are divided by this [m]");
   }
@@ -170,6 +181,12 @@ struct NetworkConfig {
 }  // namespace trifuse::learned
 
 namespace trifuse::config {
+template <>
+struct EnumNames<learned::PressureReduction> {
+  static std::vector<std::pair<learned::PressureReduction, const char*>> items() {
+    return {{learned::PressureReduction::kDecimate, "decimate"}, {learned::PressureReduction::kAverage, "average"}};
+  }
+};
 template <>
 struct EnumNames<learned::ModalitySet> {
   static std::vector<std::pair<learned::ModalitySet, const char*>> items() {
