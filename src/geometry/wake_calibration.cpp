@@ -132,6 +132,18 @@ double calibrate_model_error(const wake::PortGeometry& g, const std::vector<Trai
   return std::clamp(std::sqrt(std::max(0.0, excess) / signal2), 0.02, 1.0);
 }
 
+// The windows of leaders within `range_m` of the head's centre.
+std::vector<TrainingWindow> near_windows(const wake::PortGeometry& g, const std::vector<TrainingWindow>& windows,
+                                         double range_m) {
+  Eigen::Vector2d head = Eigen::Vector2d::Zero();
+  for (const auto& q : g.position_world_m) head += q.head<2>();
+  head /= static_cast<double>(g.size());
+  std::vector<TrainingWindow> out;
+  for (const auto& w : windows)
+    if ((w.pose.head<2>() - head).norm() <= range_m) out.push_back(w);
+  return out;
+}
+
 struct Detected {
   std::array<WakeHypothesisFit, 3> fits;
   Eigen::Vector2d truth;
@@ -201,9 +213,10 @@ void WakeFitEstimator::fit(const LabelledSource& train) {
   WakeFitOptions o = options_;
   o.noise = wake::robust_noise(features);
   auto c = wake::pack(o.jet);
+  const auto near = near_windows(g, windows, o.jet_calibration_range_m);
   for (int round = 0; round < 2; ++round) {
-    c = calibrate_constants(g, windows, o, c);
-    o.model_error_fraction = calibrate_model_error(g, windows, o, c.data());
+    c = calibrate_constants(g, near.size() >= 8 ? near : windows, o, c);
+    o.model_error_fraction = calibrate_model_error(g, near.size() >= 8 ? near : windows, o, c.data());
   }
   o.jet = wake::unpack(c.data());
   // Run the detector and the hypothesis fits on the training windows that pass it.

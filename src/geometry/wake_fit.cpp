@@ -88,6 +88,7 @@ std::vector<Problem> WakeFitOptions::validate() const {
   p.require(max_iterations >= 1, "max_iterations", "must be >= 1 (got " + std::to_string(max_iterations) + ")");
   p.require(starts_per_hypothesis >= 1 && starts_per_hypothesis <= 8, "starts_per_hypothesis",
             "must be in [1, 8] (got " + std::to_string(starts_per_hypothesis) + ")");
+  positive(p, jet_calibration_range_m, "jet_calibration_range_m");
   p.require(calibration_stride >= 1, "calibration_stride",
             "must be >= 1 (got " + std::to_string(calibration_stride) + ")");
   return p.take();

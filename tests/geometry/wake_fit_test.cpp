@@ -351,13 +351,14 @@ TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
   o.min_samples = 1;
   o.detection_false_alarm = 0.9;
   o.prior_left.sd_m = {0.0, 1.0};
+  o.jet_calibration_range_m = 0.0;
   const auto problems = o.validate();
   std::vector<std::string> keys;
   for (const auto& p : problems) keys.push_back(p.key);
   for (const char* k : {"jet.spread_rate", "noise.still_fluct_pa", "thruster_spacing_m", "search_x_m", "min_samples",
-                        "detection_false_alarm", "prior_left.sd_m"})
+                        "detection_false_alarm", "prior_left.sd_m", "jet_calibration_range_m"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-  EXPECT_EQ(problems.size(), 7u);
+  EXPECT_EQ(problems.size(), 8u);
   EXPECT_TRUE(WakeFitOptions{}.validate().empty());
 }
 

@@ -101,6 +101,10 @@ struct WakeFitOptions {
   int starts_per_hypothesis = 1;      ///< distinct coarse-search starts refined by Ceres
   bool calibrate = true;              ///< fit() calibrates the constants on the training split
   int calibration_stride = 2;         ///< fit() uses every n-th training window of a case
+  /// fit() calibrates the jet constants on leaders at most this far from the head: a far jet's
+  /// front takes seconds to arrive and loads only part of the window, which the steady model
+  /// would read as a faster spreading jet (and then spread every near pattern too wide).
+  double jet_calibration_range_m = 0.8;
 
   const WakePositionPrior& prior(int direction) const {
     return direction == 0 ? prior_left : direction == 2 ? prior_right : prior_straight;
@@ -134,6 +138,7 @@ struct WakeFitOptions {
     v("starts_per_hypothesis", starts_per_hypothesis, "coarse-search starts refined by Ceres per hypothesis");
     v("calibrate", calibrate, "calibrate the model on the training split in fit()");
     v("calibration_stride", calibration_stride, "fit() uses every n-th training window of a case");
+    v("jet_calibration_range_m", jet_calibration_range_m, "fit() calibrates the jet constants on leaders this near [m]");
   }
 };
 
