@@ -48,7 +48,8 @@ OpenDataset open_dataset(const std::string& dir, const EvalOptions& eval) {
   return d;
 }
 
-// A LabelledSource that reports every observation it visits to the progress callback.
+// A LabelledSource that reports the observations of the first pass over it to the progress
+// callback (an estimator may pass over its training data more than once).
 class ProgressSource : public LabelledSource {
  public:
   ProgressSource(const LabelledSource& inner, const BenchProgress& p) : inner_(inner), p_(p) {}
@@ -56,13 +57,15 @@ class ProgressSource : public LabelledSource {
   void for_each(const Visitor& visit) const override {
     inner_.for_each([&](const Observation& o, const GroundTruth& t) {
       visit(o, t);
-      if (p_.tick) p_.tick(1);
+      if (p_.tick && visited_ < inner_.size()) p_.tick(1);
+      ++visited_;
     });
   }
 
  private:
   const LabelledSource& inner_;
   const BenchProgress& p_;
+  mutable std::size_t visited_ = 0;
 };
 
 data::ObservationOptions fit_observation_options(Modalities m) {
