@@ -124,6 +124,7 @@ void fit_local_offsets(const AcousticEchoModel& model, const std::vector<Sample>
     cal.local_offsets.push_back(LocalEchoOffset{groups[k].ranger, groups[k].heading_index, groups[k].body, groups[k].xy.x(),
                                                 groups[k].xy.y(), median(resid[k]), resid[k].size()});
   }
+  std::stable_sort(cal.local_offsets.begin(), cal.local_offsets.end(), local_offset_key_less);
 }
 
 // Noise SD = a + b r from the spread within each (case, ranger, part) group; the model error

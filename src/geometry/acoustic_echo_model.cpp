@@ -38,6 +38,8 @@ AcousticEchoModel::AcousticEchoModel(const SensorRig& rig, const AcousticTrilate
     b.min_range_m = r.min_range_m;
     b.max_range_m = r.max_range_m;
     b.background = backgrounds[i];
+    b.cos_outer_edge = std::cos(b.half_angle_rad + o.cone_margin_deg * kDeg);
+    b.cos_inner_edge = std::cos(std::max(0.0, b.half_angle_rad - o.cone_margin_deg * kDeg));
     beams_.push_back(b);
   }
   target_z_m_ = T.translation().z() + o.target_depth_offset_m;
@@ -94,8 +96,11 @@ double AcousticEchoModel::correction_m(int ranger, HullPart part, double aspect,
   const bool body = is_body_part(part);
   const double cut2 = 9.0 * bw * bw;
   double sw = options_.local_offset_prior_weight, swm = 0.0;
-  for (const LocalEchoOffset& o : cal.local_offsets) {
-    if (o.ranger != ranger || o.heading_index != h || o.body != body) continue;
+  // The offsets are sorted by (ranger, heading, kind): visit only this one's.
+  const auto [first, last] = std::equal_range(cal.local_offsets.begin(), cal.local_offsets.end(),
+                                              LocalEchoOffset{ranger, h, body}, local_offset_key_less);
+  for (auto it = first; it != last; ++it) {
+    const LocalEchoOffset& o = *it;
     const double dx = o.x_m - xy.x(), dy = o.y_m - xy.y();
     const double d2 = dx * dx + dy * dy;
     if (d2 > cut2) continue;
@@ -140,7 +145,7 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
   const double sigma = sigma_m(range_m, cal);
   const double gate = gate_m + options_.association_gate_sigma * sigma;
-  const double margin = options_.cone_margin_deg * kDeg;
+  const HeadingAxes axes(heading);
   const double aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), heading);
   std::optional<EchoAssociation> best;
   double best_err = gate;
@@ -148,8 +153,8 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   for (int k = 0; k < part_count(options_.hull); ++k) {
     const auto part = static_cast<HullPart>(k);
     double q[3];
-    const double model = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, heading, q);
-    if (off_axis_rad(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) > b.half_angle_rad + margin) continue;
+    const double model = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
+    if (cos_off_axis(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) < b.cos_outer_edge) continue;
     double& c = corr[is_body_part(part) ? 0 : 1];
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
     const double corrected = range_m - c;
@@ -164,12 +169,12 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
 
 bool AcousticEchoModel::body_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading) const {
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
-  const double margin = options_.cone_margin_deg * kDeg;
+  const HeadingAxes axes(heading);
   for (HullPart part : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
     double q[3];
-    const double r = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, heading, q);
+    const double r = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     if (r < b.min_range_m || r > b.max_range_m) continue;
-    if (off_axis_rad(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) < b.half_angle_rad - margin) return true;
+    if (cos_off_axis(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) > b.cos_inner_edge) return true;
   }
   return false;
 }

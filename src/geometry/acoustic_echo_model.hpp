@@ -26,6 +26,8 @@ struct AcousticBeam {
   double min_range_m = 0.1;
   double max_range_m = 5.0;
   BeamBackground background;
+  double cos_outer_edge = 0.0;  ///< cos(half angle + cone margin): a part beyond it is not heard
+  double cos_inner_edge = 0.0;  ///< cos(half angle - cone margin): a part within it must be heard
 };
 
 /// What one reading is.

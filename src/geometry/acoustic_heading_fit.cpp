@@ -5,33 +5,39 @@
 #include <limits>
 #include <memory>
 
-#include <ceres/covariance.h>
-#include <ceres/loss_function.h>
-#include <ceres/problem.h>
-#include <ceres/solver.h>
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
 
-#include "acoustic_range_cost.hpp"
+#include "acoustic_heading_residuals.hpp"
 
 namespace trifuse::geometry {
 
 namespace {
 
-std::unique_ptr<ceres::LossFunction> make_loss(const AcousticTrilaterationOptions& o) {
-  switch (o.loss) {
-    case AcousticLoss::kCauchy: return std::make_unique<ceres::CauchyLoss>(o.loss_scale_sigma);
-    case AcousticLoss::kHuber: return std::make_unique<ceres::HuberLoss>(o.loss_scale_sigma);
-    case AcousticLoss::kNone: break;
-  }
-  return nullptr;
-}
-
-// Adds the soft cone constraints: each associated part inside its beam's cone, the body outside
-// the cones of the beams that heard only the background.
-void add_cone_constraints(const AcousticEchoModel& model, const HeadingFit& fit, const std::vector<EchoClass>& classes,
-                          double* xy, ceres::Problem& problem) {
+// The residuals of one heading hypothesis with its current association: the associated echoes'
+// ranges, each associated part inside its beam's cone, the body outside the cones of the beams
+// that heard only the background.
+HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFit& fit,
+                                 const std::vector<EchoClass>* classes) {
   const auto& o = model.options();
+  HeadingResiduals h;
+  h.loss = RobustLoss{o.loss, o.loss_scale_sigma};
+  h.axes = HeadingAxes(fit.heading_rad);
+  for (std::size_t i = 0; i < fit.association.size(); ++i) {
+    if (!fit.association[i]) continue;
+    EchoRangeCost c;
+    c.hull = o.hull;
+    c.part = fit.association[i]->part;
+    c.ranger_world_m = model.beams()[i].origin_world_m;
+    c.target_z_m = model.target_z_m();
+    c.heading_rad = fit.heading_rad;
+    c.corrected_range_m = fit.association[i]->corrected_range_m;
+    c.sigma_m = fit.association[i]->sigma_m;
+    h.ranges.push_back(c);
+  }
+  if (classes == nullptr) return h;
   const double margin = o.cone_margin_deg * M_PI / 180.0;
-  for (std::size_t i = 0; i < classes.size(); ++i) {
+  for (std::size_t i = 0; i < classes->size(); ++i) {
     const AcousticBeam& b = model.beams()[i];
     BeamConeCost c;
     c.hull = o.hull;
@@ -43,39 +49,17 @@ void add_cone_constraints(const AcousticEchoModel& model, const HeadingFit& fit,
       c.part = fit.association[i]->part;
       c.edge_rad = b.half_angle_rad + margin;
       c.inside = true;
-      problem.AddResidualBlock(BeamConeCost::create(c), nullptr, xy);
-    } else if (classes[i] == EchoClass::kBackground) {
+      h.cones.push_back(c);
+    } else if ((*classes)[i] == EchoClass::kBackground) {
       c.edge_rad = b.half_angle_rad - margin;
       c.inside = false;
       for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
         c.part = p;
-        problem.AddResidualBlock(BeamConeCost::create(c), nullptr, xy);
+        h.cones.push_back(c);
       }
     }
   }
-}
-
-// Builds the least-squares problem of the associated echoes over `xy`.
-void build_problem(const AcousticEchoModel& model, const HeadingFit& fit, double* xy, ceres::LossFunction* loss,
-                   ceres::Problem& problem) {
-  const auto& o = model.options();
-  for (std::size_t i = 0; i < fit.association.size(); ++i) {
-    if (!fit.association[i]) continue;
-    EchoRangeCost c;
-    c.hull = o.hull;
-    c.part = fit.association[i]->part;
-    c.ranger_world_m = model.beams()[i].origin_world_m;
-    c.target_z_m = model.target_z_m();
-    c.heading_rad = fit.heading_rad;
-    c.corrected_range_m = fit.association[i]->corrected_range_m;
-    c.sigma_m = fit.association[i]->sigma_m;
-    problem.AddResidualBlock(EchoRangeCost::create(c), loss, xy);
-  }
-  const auto& pool = o.environment_map.pool;
-  problem.SetParameterLowerBound(xy, 0, 0.0);
-  problem.SetParameterUpperBound(xy, 0, pool.size_x_m);
-  problem.SetParameterLowerBound(xy, 1, 0.0);
-  problem.SetParameterUpperBound(xy, 1, pool.size_y_m);
+  return h;
 }
 
 bool same_association(const std::vector<std::optional<EchoAssociation>>& a,
@@ -150,15 +134,7 @@ std::vector<Eigen::Vector2d> seed_positions(const AcousticEchoModel& model, cons
   return out;
 }
 
-double robust_rho(const AcousticTrilaterationOptions& o, double s) {
-  const double a = o.loss_scale_sigma;
-  switch (o.loss) {
-    case AcousticLoss::kCauchy: return a * a * std::log1p(s / (a * a));
-    case AcousticLoss::kHuber: return s <= a * a ? s : 2.0 * a * std::sqrt(s) - a * a;
-    case AcousticLoss::kNone: break;
-  }
-  return s;
-}
+double robust_rho(const AcousticTrilaterationOptions& o, double s) { return RobustLoss{o.loss, o.loss_scale_sigma}.rho(s); }
 
 double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
                   const std::vector<EchoClass>& classes, const Eigen::Vector2d& xy, double heading,
@@ -188,52 +164,43 @@ double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal
 }
 
 bool heading_fit_covariance(const AcousticEchoModel& model, HeadingFit& fit) {
-  auto loss = make_loss(model.options());
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  double xy[2] = {fit.xy.x(), fit.xy.y()};
-  build_problem(model, fit, xy, loss.get(), problem);
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{xy, xy}};
-  if (!cov.Compute(blocks, &problem)) return false;
-  double c[4];
-  if (!cov.GetCovarianceBlock(xy, xy, c)) return false;
-  fit.covariance_m2 << c[0], c[1], c[2], c[3];
-  fit.has_covariance = fit.covariance_m2.allFinite() && fit.covariance_m2.determinant() > 0;
+  const HeadingResiduals h = build_residuals(model, fit, nullptr);
+  Eigen::Matrix2d c;
+  fit.has_covariance = h.covariance(fit.xy, c) && c.determinant() > 0;
+  if (fit.has_covariance) fit.covariance_m2 = c;
   return fit.has_covariance;
+}
+
+HeadingResiduals heading_fit_residuals(const AcousticEchoModel& model, const HeadingFit& fit,
+                                       const std::vector<EchoClass>* classes) {
+  return build_residuals(model, fit, classes);
 }
 
 namespace {
 
-// Local refinement from one start: solve, re-associate, until the association is stable.
+// Local refinement from one start: solve, re-associate, until the association is stable. Each
+// solve is one small dense Levenberg-Marquardt problem (ceres::TinySolver, AutoDiff), kept inside
+// the pool.
 HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
                   const std::vector<EchoClass>& classes, HeadingFit fit) {
   const auto& o = model.options();
-  auto loss = make_loss(o);
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
+  const auto& pool = o.environment_map.pool;
   HeadingFit best = fit;  // the start itself competes
   best.target_echoes = count_associated(fit.association);
   best.solved = best.target_echoes >= 2;
   if (!best.solved) best.score = std::numeric_limits<double>::infinity();
   for (int round = 0; round < 4; ++round) {
-    ceres::Problem::Options po;
-    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    double xy[2] = {fit.xy.x(), fit.xy.y()};
-    build_problem(model, fit, xy, loss.get(), problem);
-    add_cone_constraints(model, fit, classes, xy, problem);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    if (!summary.IsSolutionUsable()) break;
-    fit.xy = Eigen::Vector2d(xy[0], xy[1]);
+    using Function = ceres::TinySolverAutoDiffFunction<HeadingResiduals, Eigen::Dynamic, 2>;
+    const HeadingResiduals residuals = build_residuals(model, fit, &classes);
+    Function f(residuals);
+    ceres::TinySolver<Function> solver;
+    solver.options.max_num_iterations = o.max_iterations;
+    Eigen::Vector2d xy = fit.xy;
+    solver.Solve(f, &xy);
+    if (!xy.allFinite()) break;
+    xy.x() = std::clamp(xy.x(), 0.0, pool.size_x_m);
+    xy.y() = std::clamp(xy.y(), 0.0, pool.size_y_m);
+    fit.xy = xy;
     std::vector<std::optional<EchoAssociation>> a;
     fit.score = score_pose(model, cal, ranges, classes, fit.xy, fit.heading_rad, &a, &fit.cone_violations);
     if (count_associated(a) < 2) break;

@@ -42,8 +42,15 @@ HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration
                        const std::vector<EchoClass>& classes, double heading_rad,
                        const std::vector<Eigen::Vector2d>& seeds, bool covariance);
 
-/// Computes the covariance of an already solved fit (its association and position).
+/// Computes the covariance of an already solved fit (its association and position) in closed
+/// form from the Jacobian at the solution, as ceres::Covariance would (a test keeps it honest).
 bool heading_fit_covariance(const AcousticEchoModel& model, HeadingFit& fit);
+
+/// The least-squares problem of a fit's association: its range residuals, and with `classes` its
+/// cone constraints too.
+struct HeadingResiduals;
+HeadingResiduals heading_fit_residuals(const AcousticEchoModel& model, const HeadingFit& fit,
+                                       const std::vector<EchoClass>* classes);
 
 /// The robust loss rho(s) of the options, s = squared normalized residual (Ceres' convention).
 double robust_rho(const AcousticTrilaterationOptions& o, double s);

@@ -24,7 +24,12 @@ struct EchoRangeCost {
 
   template <class T>
   bool operator()(const T* const position_xy, T* residual) const {
-    const T model = hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, heading_rad);
+    return evaluate(position_xy, HeadingAxes(heading_rad), residual);
+  }
+  /// operator() with the heading's axes precomputed (they must be those of heading_rad).
+  template <class T>
+  bool evaluate(const T* const position_xy, const HeadingAxes& axes, T* residual) const {
+    const T model = hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes);
     residual[0] = (T(corrected_range_m) - model) / T(sigma_m);
     return true;
   }
@@ -56,10 +61,15 @@ struct BeamConeCost {
 
   template <class T>
   bool operator()(const T* const position_xy, T* residual) const {
+    return evaluate(position_xy, HeadingAxes(heading_rad), residual);
+  }
+  /// operator() with the heading's axes precomputed (they must be those of heading_rad).
+  template <class T>
+  bool evaluate(const T* const position_xy, const HeadingAxes& axes, T* residual) const {
     using std::atan2;
     using std::sqrt;
     T q[3];
-    hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, heading_rad, q);
+    hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes, q);
     const T vx = q[0] - T(ranger_world_m.x()), vy = q[1] - T(ranger_world_m.y()), vz = q[2] - T(ranger_world_m.z());
     const T dot = vx * axis_world.x() + vy * axis_world.y() + vz * axis_world.z();
     const T cx = vy * axis_world.z() - vz * axis_world.y();

@@ -35,16 +35,23 @@ T max0(const T& x) {
 
 }  // namespace hull_detail
 
+/// The leader's horizontal axes in the world for a heading (from +y toward -x): along the
+/// heading (fx, fy) and lateral to its right (lx, ly). Computed once per heading, not per call.
+struct HeadingAxes {
+  double fx = 0, fy = 1, lx = 1, ly = 0;
+  explicit HeadingAxes(double heading_rad)
+      : fx(-std::sin(heading_rad)), fy(std::cos(heading_rad)), lx(std::cos(heading_rad)), ly(std::sin(heading_rad)) {}
+};
+
 /// Distance [m] from `ranger_world_m` to the nearest surface of `part` of a leader whose
 /// reference point is (x, y, z_m) in the world, heading `heading_rad` (from +y toward -x).
 /// When `nearest_world` is given it receives that nearest point (world frame).
 template <class T>
 T hull_part_range(const LeaderHullOptions& h, HullPart part, const Eigen::Vector3d& ranger_world_m, const T& x,
-                  const T& y, double z_m, double heading_rad, T* nearest_world = nullptr) {
+                  const T& y, double z_m, const HeadingAxes& axes, T* nearest_world = nullptr) {
   using hull_detail::max0;
   using hull_detail::sqrt_safe;
-  const double fx = -std::sin(heading_rad), fy = std::cos(heading_rad);  // along (heading)
-  const double lx = std::cos(heading_rad), ly = std::sin(heading_rad);   // lateral (right)
+  const double fx = axes.fx, fy = axes.fy, lx = axes.lx, ly = axes.ly;
   const T dx = T(ranger_world_m.x()) - x;
   const T dy = T(ranger_world_m.y()) - y;
   const double dz = ranger_world_m.z() - z_m;
@@ -87,6 +94,22 @@ T hull_part_range(const LeaderHullOptions& h, HullPart part, const Eigen::Vector
     nearest_world[2] = T(z_m) + cn;
   }
   return dist;
+}
+
+/// The same for a heading given as an angle [rad].
+template <class T>
+T hull_part_range(const LeaderHullOptions& h, HullPart part, const Eigen::Vector3d& ranger_world_m, const T& x,
+                  const T& y, double z_m, double heading_rad, T* nearest_world = nullptr) {
+  return hull_part_range(h, part, ranger_world_m, x, y, z_m, HeadingAxes(heading_rad), nearest_world);
+}
+
+/// Cosine of the angle between a unit beam axis and the direction from the ranger to `point`
+/// (1 when the point is at the ranger): comparing cosines spares the acos.
+inline double cos_off_axis(const Eigen::Vector3d& ranger, const Eigen::Vector3d& axis_unit, const Eigen::Vector3d& point) {
+  const Eigen::Vector3d v = point - ranger;
+  const double n = v.norm();
+  if (n < 1e-12) return 1.0;
+  return std::clamp(axis_unit.dot(v) / n, -1.0, 1.0);
 }
 
 /// The angle [rad] between a unit beam axis and the direction from the ranger to `point`.

@@ -110,12 +110,19 @@ struct LocalEchoOffset {
   std::size_t count = 0;
 };
 
+/// The order of AcousticCalibration::local_offsets: by ranger, heading index, then body first.
+inline bool local_offset_key_less(const LocalEchoOffset& a, const LocalEchoOffset& b) {
+  if (a.ranger != b.ranger) return a.ranger < b.ranger;
+  if (a.heading_index != b.heading_index) return a.heading_index < b.heading_index;
+  return a.body && !b.body;
+}
+
 /// What fit() learned (or the defaults before it ran).
 struct AcousticCalibration {
   std::vector<double> ranger_bias_m;      ///< per ranger (rig order): mean reading - model, body echoes
   double post_bias_m = 0.0;               ///< the same for post echoes
   std::vector<double> aspect_offset_m;    ///< per aspect bin: offset of the body echo beyond the model
-  std::vector<LocalEchoOffset> local_offsets;  ///< kernel-smoothed over position at estimate time
+  std::vector<LocalEchoOffset> local_offsets;  ///< kernel-smoothed over position; sorted by local_offset_key_less
   AcousticNoiseOptions noise;             ///< calibrated noise model
   /// Multiplies the solver's covariance, per band of the leader's range from the head
   /// (covariance_range_edges_m), where three or more beams hear the leader.
