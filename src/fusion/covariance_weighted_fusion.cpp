@@ -56,36 +56,28 @@ std::vector<std::size_t> gate_members(const std::vector<WeightedPosition>& items
 }
 
 CovarianceWeightedFusion::CovarianceWeightedFusion(const EstimatorSpec& spec, CovarianceWeightedFusionOptions options)
-    : name_(spec.name), options_(std::move(options)),
-      members_(std::make_unique<Members>(options_.members, spec, "members")) {}
+    : MemberFusion(spec.name, std::make_unique<Members>(options.members, spec, "members")), options_(std::move(options)) {}
 
 CovarianceWeightedFusion::CovarianceWeightedFusion(const CovarianceWeightedFusion& other, std::unique_ptr<Members> members)
-    : name_(other.name_), options_(other.options_), members_(std::move(members)) {}
-
-CovarianceWeightedFusion::~CovarianceWeightedFusion() = default;
-
-Modalities CovarianceWeightedFusion::fit_modalities() const { return members_->fit_modalities(); }
-void CovarianceWeightedFusion::fit(const LabelledSource& train) { members_->fit(train); }
-void CovarianceWeightedFusion::reset() { members_->reset(); }
+    : MemberFusion(other.name(), std::move(members)), options_(other.options_) {}
 
 std::unique_ptr<Estimator> CovarianceWeightedFusion::clone() const {
-  auto m = std::make_unique<Members>();
-  if (!members_->clone_into(*m)) return nullptr;
-  return std::unique_ptr<Estimator>(new CovarianceWeightedFusion(*this, std::move(m)));
+  auto m = clone_members();
+  return m ? std::unique_ptr<Estimator>(new CovarianceWeightedFusion(*this, std::move(m))) : nullptr;
 }
 
 Estimate CovarianceWeightedFusion::estimate_impl(const Observation& obs) {
   std::vector<std::pair<std::string, Estimate>> all;
   std::vector<WeightedPosition> items;
   std::vector<std::size_t> item_member;
-  for (std::size_t i = 0; i < members_->size(); ++i) {
-    Estimate e = (*members_)[i].estimate(obs);
+  for (std::size_t i = 0; i < members().size(); ++i) {
+    Estimate e = members()[i].estimate(obs);
     if (e.valid && !is_spd(e.covariance_m2)) e = Estimate::invalid("covariance is not finite SPD");
     if (e.valid) {
       items.push_back({e.position_world_m, e.covariance_m2});
       item_member.push_back(i);
     }
-    all.emplace_back((*members_)[i].name(), std::move(e));
+    all.emplace_back(members()[i].name(), std::move(e));
   }
   if (items.empty()) return Estimate::invalid("no member is valid (" + invalid_reasons(all) + ")");
   const auto keep = gate_members(items, options_.gate_chi2);

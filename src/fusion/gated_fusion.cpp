@@ -12,28 +12,20 @@ std::vector<Problem> GatedFusionOptions::validate() const {
 }
 
 GatedFusion::GatedFusion(const EstimatorSpec& spec, GatedFusionOptions options)
-    : name_(spec.name), options_(std::move(options)),
-      members_(std::make_unique<Members>(options_.members, spec, "members")) {}
+    : MemberFusion(spec.name, std::make_unique<Members>(options.members, spec, "members")), options_(std::move(options)) {}
 
 GatedFusion::GatedFusion(const GatedFusion& other, std::unique_ptr<Members> members)
-    : name_(other.name_), options_(other.options_), members_(std::move(members)) {}
-
-GatedFusion::~GatedFusion() = default;
-
-Modalities GatedFusion::fit_modalities() const { return members_->fit_modalities(); }
-void GatedFusion::fit(const LabelledSource& train) { members_->fit(train); }
-void GatedFusion::reset() { members_->reset(); }
+    : MemberFusion(other.name(), std::move(members)), options_(other.options_) {}
 
 std::unique_ptr<Estimator> GatedFusion::clone() const {
-  auto m = std::make_unique<Members>();
-  if (!members_->clone_into(*m)) return nullptr;
-  return std::unique_ptr<Estimator>(new GatedFusion(*this, std::move(m)));
+  auto m = clone_members();
+  return m ? std::unique_ptr<Estimator>(new GatedFusion(*this, std::move(m))) : nullptr;
 }
 
 Estimate GatedFusion::estimate_impl(const Observation& obs) {
   std::vector<std::pair<std::string, Estimate>> tried;
-  for (std::size_t i = 0; i < members_->size(); ++i) {
-    Estimator& m = (*members_)[i];
+  for (std::size_t i = 0; i < members().size(); ++i) {
+    Estimator& m = members()[i];
     Estimate e = m.estimate(obs);
     if (e.valid && options_.require_covariance && !is_spd(e.covariance_m2)) {
       e = Estimate::invalid("covariance is not finite SPD");

@@ -29,20 +29,16 @@ ConstantVelocityFilter::Options filter_options(const KalmanFusionOptions& o) {
 }  // namespace
 
 KalmanFusion::KalmanFusion(const EstimatorSpec& spec, KalmanFusionOptions options)
-    : name_(spec.name), options_(std::move(options)),
-      member_(std::make_unique<Members>(Members::single(options_.member, spec, "member"))),
-      filter_(filter_options(options_)) {}
+    : MemberFusion(spec.name, std::make_unique<Members>(Members::single(options.member, spec, "member"))),
+      options_(std::move(options)), filter_(filter_options(options_)) {}
 
 KalmanFusion::KalmanFusion(const KalmanFusion& other, std::unique_ptr<Members> member)
-    : name_(other.name_), options_(other.options_), member_(std::move(member)), filter_(filter_options(options_)) {}
+    : MemberFusion(other.name(), std::move(member)), options_(other.options_), filter_(filter_options(options_)) {}
 
-KalmanFusion::~KalmanFusion() = default;
-
-Modalities KalmanFusion::fit_modalities() const { return member_->fit_modalities(); }
-void KalmanFusion::fit(const LabelledSource& train) { member_->fit(train); }
+Estimator& KalmanFusion::member() { return members()[0]; }
 
 void KalmanFusion::reset() {
-  member_->reset();
+  MemberFusion::reset();
   filter_.reset();
   started_ = false;
   valid_until_s_ = -1.0;
@@ -51,10 +47,8 @@ void KalmanFusion::reset() {
 }
 
 std::unique_ptr<Estimator> KalmanFusion::clone() const {
-  auto m = std::make_unique<Members>();
-  if (!member_->clone_into(*m)) return nullptr;
-  auto c = std::unique_ptr<KalmanFusion>(new KalmanFusion(*this, std::move(m)));
-  return c;
+  auto m = clone_members();
+  return m ? std::unique_ptr<Estimator>(new KalmanFusion(*this, std::move(m))) : nullptr;
 }
 
 double KalmanFusion::timeout_after(Modalities m) const {
@@ -76,7 +70,7 @@ bool KalmanFusion::accept(const Observation& obs, const Estimate& m) {
   rejections_ = 0;
   // The modalities that fed this update: what the observation carried of what the member reads.
   Modalities fed;
-  const Modalities uses = member_->fit_modalities();
+  const Modalities uses = fit_modalities();
   for (Modality x : {Modality::kCamera, Modality::kAcoustic, Modality::kPressure})
     if (obs.available().contains(x) && (uses.empty() || uses.contains(x))) fed |= x;
   valid_until_s_ = obs.t_s + timeout_after(fed);
@@ -111,19 +105,19 @@ Estimate KalmanFusion::estimate_impl(const Observation& obs) {
   const auto d = direction_;
   for (std::size_t k = 0; k < 3; ++k) direction_[k] = stay * d[k] + move * (d[(k + 1) % 3] + d[(k + 2) % 3]);
 
-  const Estimate m = member_->size() ? (*member_)[0].estimate(obs) : Estimate::invalid("no member");
+  const Estimate m = member().estimate(obs);
   filter_.predict(obs.t_s);
   const bool usable = m.valid && is_spd(m.covariance_m2) && m.position_world_m.allFinite();
   if (usable) accept(obs, m);
   if (!filter_.initialized())
-    return Estimate::invalid("no valid measurement yet (" + (*member_)[0].name() + ": " + m.invalid_reason + ")");
+    return Estimate::invalid("no valid measurement yet (" + member().name() + ": " + m.invalid_reason + ")");
   if (obs.t_s > valid_until_s_ + 1e-9) {
     return Estimate::invalid("timeout: no accepted update for " + format_number(obs.t_s - (valid_until_s_)) +
-                             " s past the modality timeout (" + (*member_)[0].name() + ": " +
+                             " s past the modality timeout (" + member().name() + ": " +
                              (m.valid ? std::string("gated out") : m.invalid_reason) + ")");
   }
   Estimate e = output(m);
-  e.timings.stages_ms.emplace_back((*member_)[0].name(), m.timings.total_ms);
+  e.timings.stages_ms.emplace_back(member().name(), m.timings.total_ms);
   return e;
 }
 

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "data/test_dataset.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/estimator_registry.hpp"
 #include "trifuse/eval/builtin_estimators.hpp"
@@ -22,38 +23,14 @@ namespace trifuse::eval::testing {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("trifuse_eval_") + (info ? std::string(info->test_suite_name()) + "_" + info->name() : "x");
-    for (char& c : name)
-      if (c == '/') c = '_';
-    path_ = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string str() const { return path_.string(); }
-  std::string sub(const std::string& rel) const { return (path_ / rel).string(); }
+// The data layer's test helpers: TempDir, read_text.
+using data::testing::read_text;
+using data::testing::TempDir;
 
- private:
-  fs::path path_;
-};
-
-inline std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
+/// Writes `text` to `path`, creating its directory.
 inline void write_text(const std::string& path, const std::string& text) {
   fs::create_directories(fs::path(path).parent_path());
-  std::ofstream(path, std::ios::binary) << text;
+  data::testing::write_text(path, text);
 }
 
 /// A small sim config: x in {0.8, 1.0, 1.2}, y in {0.7, 1.9}, L/S/R, 4 frames a case.

@@ -12,10 +12,9 @@
 #include "trifuse/core/estimator.hpp"
 #include "trifuse/core/estimator_registry.hpp"
 #include "trifuse/core/problem.hpp"
+#include "trifuse/fusion/member_fusion.hpp"
 
 namespace trifuse::fusion {
-
-class Members;
 
 struct CovarianceWeightedFusionOptions {
   YAML::Node members = YAML::Node(YAML::NodeType::Sequence);  ///< [{type, name, ...}]; order breaks ties
@@ -45,15 +44,9 @@ WeightedPosition combine_information(const std::vector<WeightedPosition>& items)
 /// Mahalanobis^2 above `gate_chi2`) from the others; of two that disagree, the first is kept.
 std::vector<std::size_t> gate_members(const std::vector<WeightedPosition>& items, double gate_chi2);
 
-class CovarianceWeightedFusion : public Estimator {
+class CovarianceWeightedFusion : public MemberFusion {
  public:
   CovarianceWeightedFusion(const EstimatorSpec& spec, CovarianceWeightedFusionOptions options);
-  ~CovarianceWeightedFusion() override;
-  std::string name() const override { return name_; }
-  Modalities required() const override { return Modalities(); }
-  Modalities fit_modalities() const override;
-  void fit(const LabelledSource& train) override;
-  void reset() override;
   std::unique_ptr<Estimator> clone() const override;
 
  protected:
@@ -61,9 +54,7 @@ class CovarianceWeightedFusion : public Estimator {
 
  private:
   CovarianceWeightedFusion(const CovarianceWeightedFusion& other, std::unique_ptr<Members> members);
-  std::string name_;
   CovarianceWeightedFusionOptions options_;
-  std::unique_ptr<Members> members_;
 };
 
 void register_covariance_weighted_fusion(EstimatorRegistry& registry);

@@ -12,10 +12,9 @@
 #include "trifuse/core/estimator.hpp"
 #include "trifuse/core/estimator_registry.hpp"
 #include "trifuse/core/problem.hpp"
+#include "trifuse/fusion/member_fusion.hpp"
 
 namespace trifuse::fusion {
-
-class Members;
 
 struct GatedFusionOptions {
   YAML::Node members = YAML::Node(YAML::NodeType::Sequence);  ///< [{type, name, ...}], in priority order
@@ -29,16 +28,9 @@ struct GatedFusionOptions {
   }
 };
 
-class GatedFusion : public Estimator {
+class GatedFusion : public MemberFusion {
  public:
   GatedFusion(const EstimatorSpec& spec, GatedFusionOptions options);
-  ~GatedFusion() override;
-  std::string name() const override { return name_; }
-  /// None: each member checks its own; the strategy is valid when one of them is.
-  Modalities required() const override { return Modalities(); }
-  Modalities fit_modalities() const override;
-  void fit(const LabelledSource& train) override;
-  void reset() override;
   std::unique_ptr<Estimator> clone() const override;
 
  protected:
@@ -46,9 +38,7 @@ class GatedFusion : public Estimator {
 
  private:
   GatedFusion(const GatedFusion& other, std::unique_ptr<Members> members);
-  std::string name_;
   GatedFusionOptions options_;
-  std::unique_ptr<Members> members_;
 };
 
 void register_gated_fusion(EstimatorRegistry& registry);

@@ -16,10 +16,9 @@
 #include "trifuse/core/estimator_registry.hpp"
 #include "trifuse/core/problem.hpp"
 #include "trifuse/fusion/constant_velocity_filter.hpp"
+#include "trifuse/fusion/member_fusion.hpp"
 
 namespace trifuse::fusion {
-
-class Members;
 
 /// Per-modality timeouts [s]: how long after its last accepted update a modality keeps the
 /// filter valid by prediction alone.
@@ -57,14 +56,9 @@ struct KalmanFusionOptions {
   }
 };
 
-class KalmanFusion : public Estimator {
+class KalmanFusion : public MemberFusion {
  public:
   KalmanFusion(const EstimatorSpec& spec, KalmanFusionOptions options);
-  ~KalmanFusion() override;
-  std::string name() const override { return name_; }
-  Modalities required() const override { return Modalities(); }
-  Modalities fit_modalities() const override;
-  void fit(const LabelledSource& train) override;
   void reset() override;
   std::unique_ptr<Estimator> clone() const override;
 
@@ -77,9 +71,8 @@ class KalmanFusion : public Estimator {
   double timeout_after(Modalities m) const;
   Estimate output(const Estimate& m) const;
 
-  std::string name_;
+  Estimator& member();
   KalmanFusionOptions options_;
-  std::unique_ptr<Members> member_;
   ConstantVelocityFilter filter_;
   double last_t_s_ = 0.0;
   bool started_ = false;

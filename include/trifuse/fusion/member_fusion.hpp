@@ -1,0 +1,37 @@
+// MemberFusion: what every fusion strategy shares: its name, its member estimators (built
+// through the registry from config), and handing fit, reset and the fit modalities on to them.
+// A strategy needs no modality of its own (each member checks its own), so required() is empty.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "trifuse/core/estimator.hpp"
+
+namespace trifuse::fusion {
+
+class Members;
+
+class MemberFusion : public Estimator {
+ public:
+  ~MemberFusion() override;
+  std::string name() const override { return name_; }
+  Modalities required() const override { return Modalities(); }
+  Modalities fit_modalities() const override;
+  void fit(const LabelledSource& train) override;
+  /// Resets every member; strategies with state of their own extend it.
+  void reset() override;
+
+ protected:
+  MemberFusion(std::string name, std::unique_ptr<Members> members);
+  Members& members() { return *members_; }
+  const Members& members() const { return *members_; }
+  /// Copies of the members for clone(); nullptr when one of them cannot be cloned.
+  std::unique_ptr<Members> clone_members() const;
+
+ private:
+  std::string name_;
+  std::unique_ptr<Members> members_;
+};
+
+}  // namespace trifuse::fusion

@@ -1,0 +1,22 @@
+#include "trifuse/fusion/member_fusion.hpp"
+
+#include "members.hpp"
+
+namespace trifuse::fusion {
+
+MemberFusion::MemberFusion(std::string name, std::unique_ptr<Members> members)
+    : name_(std::move(name)), members_(std::move(members)) {}
+
+MemberFusion::~MemberFusion() = default;
+
+Modalities MemberFusion::fit_modalities() const { return members_->fit_modalities(); }
+void MemberFusion::fit(const LabelledSource& train) { members_->fit(train); }
+void MemberFusion::reset() { members_->reset(); }
+
+std::unique_ptr<Members> MemberFusion::clone_members() const {
+  auto m = std::make_unique<Members>();
+  if (!members_->clone_into(*m)) return nullptr;
+  return m;
+}
+
+}  // namespace trifuse::fusion
