@@ -120,6 +120,34 @@ void fit_sigmas(const std::vector<Residual>& rs, StereoCalibration& c) {
   c.truncated_sigma_m = s[3];
 }
 
+// Per action, the robust mean (median) and SD (1.4826 MAD, at least 0.03 rad) of the post angle,
+// and the share of angles beyond 4 SDs of every action's mean.
+void fit_post_model(const std::vector<const CalibrationSample*>& leader, StereoCalibration& c) {
+  std::array<std::vector<double>, 3> angles;
+  for (const auto* s : leader)
+    if (s->cluster.posts) angles[action_index(s->truth.direction)].push_back(s->cluster.posts->angle_rad);
+  for (int k = 0; k < 3; ++k) {
+    auto& a = angles[k];
+    if (static_cast<int>(a.size()) < kMinSamplesPerAction) continue;
+    std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+    const double med = a[a.size() / 2];
+    std::vector<double> dev;
+    for (double x : a) dev.push_back(std::abs(x - med));
+    std::nth_element(dev.begin(), dev.begin() + dev.size() / 2, dev.end());
+    c.post_angle_mean_rad[k] = med;
+    c.post_angle_sd_rad[k] = std::max(0.03, 1.4826 * dev[dev.size() / 2]);
+  }
+  int n = 0, outliers = 0;
+  for (int k = 0; k < 3; ++k)
+    for (double x : angles[k]) {
+      ++n;
+      bool explained = false;
+      for (int j = 0; j < 3; ++j) explained |= std::abs(x - c.post_angle_mean_rad[j]) <= 4 * c.post_angle_sd_rad[j];
+      outliers += explained ? 0 : 1;
+    }
+  if (n >= 3 * kMinSamplesPerAction) c.post_outlier_share = std::clamp((outliers + 1.0) / (n + 2.0), 0.01, 0.5);
+}
+
 }  // namespace
 
 StereoCalibration StereoCalibration::defaults(const StereoErrorModelOptions& o) {
@@ -132,6 +160,10 @@ StereoCalibration StereoCalibration::defaults(const StereoErrorModelOptions& o) 
     c.offset_a_m[k].setZero();
     c.offset_b[k].setZero();
     c.feature_cov[k] = Eigen::Vector4d(0.1, 0.1, 1.0, 0.1).asDiagonal();
+  }
+  for (int k = 0; k < 3; ++k) {
+    c.post_angle_mean_rad[k] = kHeadingRad[k];
+    c.post_angle_sd_rad[k] = 0.2;
   }
   c.disparity_sigma_px = o.disparity_sigma_px;
   c.lateral_sigma_px = o.lateral_sigma_px;
@@ -148,7 +180,21 @@ Eigen::Vector4d orientation_features(const ClusterMeasurement& m) {
   return {(C(0, 0) - C(1, 1)) / tr, 2.0 * C(0, 1) / tr, std::clamp(m.lateral_skew, -3.0, 3.0), -middle / width};
 }
 
+std::array<double, 3> post_direction_posterior(double angle_rad, const StereoCalibration& c) {
+  std::array<double, 3> p{};
+  double sum = 0;
+  const double floor = c.post_outlier_share / kPi;  // a wrong pair: uniform over (-pi/2, pi/2]
+  for (int k = 0; k < 3; ++k) {
+    const double z = (angle_rad - c.post_angle_mean_rad[k]) / c.post_angle_sd_rad[k];
+    p[k] = (1 - c.post_outlier_share) * std::exp(-0.5 * z * z) / (std::sqrt(2 * kPi) * c.post_angle_sd_rad[k]) + floor;
+    sum += p[k];
+  }
+  for (double& x : p) x /= sum;
+  return p;
+}
+
 std::array<double, 3> direction_posterior(const ClusterMeasurement& m, const StereoCalibration& c) {
+  if (m.posts) return post_direction_posterior(m.posts->angle_rad, c);
   const Eigen::Vector4d f = orientation_features(m);
   std::array<double, 3> logl{};
   double best = -std::numeric_limits<double>::infinity();
@@ -192,7 +238,7 @@ Estimate estimate_from_cluster(const ClusterMeasurement& m, const StereoCalibrat
   e.d = 0.5 * e.direction_prob[1] + e.direction_prob[2];
   double h = 0;
   for (int k = 0; k < 3; ++k) h += e.direction_prob[k] * kHeadingRad[k];
-  e.heading_rad = h;
+  e.heading_rad = m.posts ? m.posts->angle_rad : h;  // the post pair measures it directly
   return e;
 }
 
@@ -224,6 +270,7 @@ StereoCalibration calibrate_stereo(const std::vector<CalibrationSample>& samples
     c.feature_mean[k] = mean;
     c.feature_cov[k] = cov / static_cast<double>(rows.size() - 1) + 1e-3 * Eigen::Matrix4d::Identity();
   }
+  fit_post_model(leader, c);
   if (leader.size() < 3 * kMinSamplesPerAction) return c;
   // Residuals of the full prediction (posterior-weighted offsets), then the sigmas by maximum
   // likelihood, then the scale that gives the training coverage asked for.

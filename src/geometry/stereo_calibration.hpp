@@ -28,7 +28,11 @@ struct CalibrationSample {
 /// lateral extent ((centroid - middle) / width, in [-0.5, 0.5]).
 Eigen::Vector4d orientation_features(const ClusterMeasurement& m);
 
-/// P(L), P(S), P(R) of a cluster under the calibration's class models (equal priors).
+/// P(L), P(S), P(R) from the angle of the mount's post pair under the calibration's per-action
+/// Gaussians (equal priors), with a uniform share for a wrong pair.
+std::array<double, 3> post_direction_posterior(double angle_rad, const StereoCalibration& c);
+
+/// P(L), P(S), P(R) of a cluster (from its post pair when seen, its shape otherwise) under the calibration's class models (equal priors).
 std::array<double, 3> direction_posterior(const ClusterMeasurement& m, const StereoCalibration& c);
 
 /// The stereo error model alone, in the camera's horizontal (lateral, depth) frame, unscaled:

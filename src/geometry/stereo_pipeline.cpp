@@ -9,6 +9,7 @@
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "frame_posts.hpp"
 #include "target_cluster.hpp"
 
 namespace trifuse::geometry {
@@ -202,11 +203,12 @@ PipelineResult StereoPipeline::run(const StereoImages& images, bool keep_images)
     result.foreground_mask = cv::Mat::zeros(disp.size(), CV_8U);
   }
   struct BandPoint {
-    Eigen::Vector3f p;
+    Eigen::Vector4f p;  // world x, y, z [m] and the left image's grey level
     int u;
     float d;
   };
   std::vector<BandPoint> band;
+  std::vector<Eigen::Vector3f> high;  // foreground above the hull: the mount's posts
   // Foreground above the hull is the frame's posts: mark their (column, disparity) cells.
   const int nd = g->num_disparities;
   const int du = static_cast<int>(std::floor(fo.post_du_px));
@@ -229,14 +231,16 @@ PipelineResult StereoPipeline::run(const StereoImages& images, bool keep_images)
           p.z() > pool.water_depth_m - m)
         continue;
       const double dz = p.z() - z_target;
-      if (fo.suppress_posts && dz > fo.post_above_m) {
-        for (int k = std::max(0, u - du); k <= std::min(disp.cols - 1, u + du); ++k) post_cell(k, d) = 1;
+      if (dz > fo.post_above_m) {
+        high.push_back(p);
+        if (fo.suppress_posts)
+          for (int k = std::max(0, u - du); k <= std::min(disp.cols - 1, u + du); ++k) post_cell(k, d) = 1;
       } else if (dz >= -fo.band_below_m && dz <= fo.band_above_m) {
-        band.push_back({p, u, d});
+        band.push_back({Eigen::Vector4f(p.x(), p.y(), p.z(), lg.at<unsigned char>(v, u)), u, d});
       }
     }
   }
-  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector4f> points;
   points.reserve(band.size());
   for (const auto& b : band) {
     bool is_post = false;
@@ -252,6 +256,9 @@ PipelineResult StereoPipeline::run(const StereoImages& images, bool keep_images)
   if (keep_images) result.candidates = search.candidates;
   if (search.cluster) {
     result.cluster = std::move(search.cluster);
+    const auto& c = *result.cluster;
+    result.cluster->posts = find_post_pair(high, c.centroid_world_m.head<2>(), c.lateral_world, c.depth_world,
+                                           options_.cluster.posts);
   } else {
     result.reason = search.reason + " (" + std::to_string(result.foreground_pixels) + " foreground pixels, " +
                     std::to_string(points.size()) + " in the band about the leader's depth)";

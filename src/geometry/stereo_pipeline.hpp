@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
+#include "frame_posts.hpp"
 #include "trifuse/core/observation.hpp"
 #include "trifuse/core/sensor_rig.hpp"
 #include "trifuse/geometry/environment_map.hpp"
@@ -49,6 +50,8 @@ struct ClusterMeasurement {
   bool touches_left = false, touches_right = false;  ///< the cluster reaches an image border
   int points = 0;
   double focal_px = 0, baseline_m = 0;  ///< of the working geometry
+  std::optional<PostPair> posts;  ///< the mount's two posts either side of the hull, when both are seen
+  std::vector<Eigen::Vector4f> points_world_m;  ///< the cluster's points after the voxel grid: world x, y, z [m], grey (diagnostics)
 };
 
 /// Outcome of one pair: a measurement, or the reason there is none.

@@ -50,8 +50,20 @@ std::vector<Problem> StereoForegroundOptions::validate() const {
   return p.take();
 }
 
+std::vector<Problem> PostSearchOptions::validate() const {
+  Problems p;
+  p.require(gap_m > 0, "gap_m", "must be > 0 (got " + format_number(gap_m) + ")");
+  p.require(min_points >= 2, "min_points", "must be >= 2 (got " + std::to_string(min_points) + ")");
+  p.require(min_separation_m > 0, "min_separation_m", "must be > 0 (got " + format_number(min_separation_m) + ")");
+  p.require(max_separation_m > min_separation_m, "max_separation_m",
+            "must be > min_separation_m (got " + format_number(max_separation_m) + ")");
+  p.require(max_offset_m > 0, "max_offset_m", "must be > 0 (got " + format_number(max_offset_m) + ")");
+  return p.take();
+}
+
 std::vector<Problem> StereoClusterOptions::validate() const {
   Problems p;
+  p.nested("posts", posts.validate());
   p.require(voxel_leaf_m >= 0.001 && voxel_leaf_m <= 0.2, "voxel_leaf_m",
             "must be in [0.001, 0.2] m (got " + format_number(voxel_leaf_m) + ")");
   p.require(outlier_mean_k >= 2, "outlier_mean_k", "must be >= 2 (got " + std::to_string(outlier_mean_k) + ")");

@@ -14,25 +14,29 @@
 namespace trifuse::geometry {
 namespace {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Cloud = pcl::PointCloud<pcl::PointXYZI>;
 
-Cloud::Ptr to_cloud(const std::vector<Eigen::Vector3f>& points) {
+Cloud::Ptr to_cloud(const std::vector<Eigen::Vector4f>& points) {
   auto cloud = std::make_shared<Cloud>();
   cloud->reserve(points.size());
-  for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  for (const auto& p : points) {
+    pcl::PointXYZI q;
+    q.x = p.x(), q.y = p.y(), q.z = p.z(), q.intensity = p.w();
+    cloud->push_back(q);
+  }
   return cloud;
 }
 
 Cloud::Ptr voxel_and_denoise(const Cloud::Ptr& in, const StereoClusterOptions& o) {
   auto voxels = std::make_shared<Cloud>();
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  pcl::VoxelGrid<pcl::PointXYZI> grid;
   grid.setInputCloud(in);
   const float leaf = static_cast<float>(o.voxel_leaf_m);
   grid.setLeafSize(leaf, leaf, leaf);
   grid.filter(*voxels);
   if (static_cast<int>(voxels->size()) <= o.outlier_mean_k) return voxels;
   auto kept = std::make_shared<Cloud>();
-  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZI> sor;
   sor.setInputCloud(voxels);
   sor.setMeanK(o.outlier_mean_k);
   sor.setStddevMulThresh(o.outlier_stddev_mult);
@@ -54,6 +58,7 @@ ClusterMeasurement measure(const Cloud& cloud, const pcl::PointIndices& idx, con
   double umin = zmin, umax = -zmin;
   for (int i : idx.indices) {
     const Eigen::Vector3d pw(cloud[i].x, cloud[i].y, cloud[i].z);
+    m.points_world_m.emplace_back(cloud[i].x, cloud[i].y, cloud[i].z, cloud[i].intensity);
     sum_w += pw;
     zmin = std::min(zmin, pw.z());
     zmax = std::max(zmax, pw.z());
@@ -99,7 +104,7 @@ ClusterMeasurement measure(const Cloud& cloud, const pcl::PointIndices& idx, con
 
 }  // namespace
 
-ClusterSearch find_target_cluster(const std::vector<Eigen::Vector3f>& points, const StereoGeometry& g,
+ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, const StereoGeometry& g,
                                   const StereoClusterOptions& o) {
   ClusterSearch out;
   if (static_cast<int>(points.size()) < o.min_cluster_points) {
@@ -120,10 +125,10 @@ ClusterSearch find_target_cluster(const std::vector<Eigen::Vector3f>& points, co
   const double z_med = depths[depths.size() / 2];
   const double tol = std::max(o.cluster_tolerance_m + o.tolerance_per_m2 * z_med * z_med, 1.5 * o.voxel_leaf_m);
 
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZI>>();
   tree->setInputCloud(cloud);
   std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  pcl::EuclideanClusterExtraction<pcl::PointXYZI> ec;
   ec.setClusterTolerance(tol);
   ec.setMinClusterSize(o.min_cluster_points);
   ec.setMaxClusterSize(std::numeric_limits<int>::max());

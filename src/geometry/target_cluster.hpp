@@ -22,9 +22,10 @@ struct ClusterSearch {
   double tolerance_m = 0;                      ///< the clustering tolerance used
 };
 
-/// Clusters `points_world_m` (the foreground, already cropped) and summarises the target cluster.
-/// `g` gives the camera (to measure depth, lateral extent and image borders).
-ClusterSearch find_target_cluster(const std::vector<Eigen::Vector3f>& points_world_m, const StereoGeometry& g,
+/// Clusters `points` (the foreground, already cropped: world x, y, z [m] and the left image's grey
+/// level) and summarises the target cluster. `g` gives the camera (to measure depth, lateral
+/// extent and image borders).
+ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, const StereoGeometry& g,
                                   const StereoClusterOptions& options);
 
 }  // namespace trifuse::geometry

@@ -7,8 +7,11 @@
 // water volume and to a band about the target's depth, voxel grid, statistical outlier removal,
 // Euclidean clustering, and pick the cluster that looks like the leader's hull. The centroid
 // plus a calibrated offset gives the position (the reference point is the centre of the
-// propeller plane, which faces the camera); the cluster's horizontal orientation tensor gives
-// the direction probabilities; the covariance is the stereo error model (depth error
+// propeller plane, which faces the camera); the direction probabilities come from the angle of
+// the leader's mount (two posts either side of the hull, above it, that turn with it: the line
+// between them is perpendicular to the hull's axis, so it gives the heading directly; the hull's
+// uniform white flank gives stereo too few points for its own principal axis), or, when both
+// posts are not seen, from the cluster's horizontal orientation tensor; the covariance is the stereo error model (depth error
 // z^2 sigma_d / (f B), lateral z sigma_px / f) plus a model term, both calibrated in fit().
 //
 // Image sizes: the rig's intrinsics describe the camera at one resolution. Images of another
@@ -95,6 +98,27 @@ struct StereoForegroundOptions {
   }
 };
 
+/// The search for the leader's mount: two vertical posts either side of the hull that rise above
+/// it and turn with it (their depth difference gives the heading; the hull's flank is too uniform
+/// to match).
+struct PostSearchOptions {
+  double gap_m = 0.05;             ///< points closer than this across the line of sight are one post
+  int min_points = 6;              ///< a post has at least this many points
+  double min_separation_m = 0.15;  ///< the two posts are at least this far apart ...
+  double max_separation_m = 0.5;   ///< ... and at most this far
+  double max_offset_m = 0.35;      ///< each post lies within this of the hull cluster's centroid (horizontally)
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("gap_m", gap_m, "points closer than this across the line of sight are one post [m]");
+    v("min_points", min_points, "a post has at least this many points");
+    v("min_separation_m", min_separation_m, "the posts are at least this far apart [m]");
+    v("max_separation_m", max_separation_m, "the posts are at most this far apart [m]");
+    v("max_offset_m", max_offset_m, "each post lies within this of the hull cluster's centroid [m]");
+  }
+};
+
 /// Point-cloud filtering, clustering and the choice of the target cluster.
 struct StereoClusterOptions {
   double voxel_leaf_m = 0.01;            ///< voxel grid leaf
@@ -106,6 +130,7 @@ struct StereoClusterOptions {
   double min_width_m = 0.04;             ///< a hull cluster is at least this wide (frame posts are 0.02 m)
   double max_width_m = 0.45;             ///< ... and at most this wide across the line of sight
   double min_height_m = 0.04;            ///< ... and at least this tall (streaks of mismatches are flat)
+  PostSearchOptions posts;               ///< the mount's posts, for the heading
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -119,6 +144,7 @@ struct StereoClusterOptions {
     v("min_width_m", min_width_m, "narrower clusters (frame posts) are not the target [m]");
     v("max_width_m", max_width_m, "wider clusters are not the target [m]");
     v("min_height_m", min_height_m, "flatter clusters (mismatch streaks, the crossbar) are not the target [m]");
+    v("posts", posts, "the search for the mount's two posts (heading)");
   }
 };
 
@@ -173,6 +199,11 @@ struct StereoCalibration {
   /// Orientation features per action: mean and covariance (Gaussian class model).
   std::array<Eigen::Vector4d, 3> feature_mean;
   std::array<Eigen::Matrix4d, 3> feature_cov;
+  /// The angle of the mount's post pair per action (robust mean and SD) [rad]: the direction
+  /// model when both posts are seen (the shape features above otherwise).
+  std::array<double, 3> post_angle_mean_rad{};
+  std::array<double, 3> post_angle_sd_rad{};
+  double post_outlier_share = 0.05;  ///< share of post angles no action explains (a wrong pair)
   double disparity_sigma_px = 0.3;
   double lateral_sigma_px = 1.5;
   double model_sigma_m = 0.03;
