@@ -32,7 +32,7 @@ std::vector<TrainingWindow> collect(const LabelledSource& train, std::size_t por
     if (!obs.pressure) return;
     if (seen[obs.source]++ % o.calibration_stride != 0) return;
     TrainingWindow w;
-    if (!wake::window_features(*obs.pressure, ports, o.min_samples, w.features).empty()) return;
+    if (!wake::window_features(*obs.pressure, ports, o, w.features).empty()) return;
     w.pose = {truth.x_m, truth.y_m, truth.heading_rad, 0.0};
     w.direction = static_cast<int>(truth.direction);
     out.push_back(std::move(w));

@@ -6,8 +6,27 @@
 
 namespace trifuse::geometry::wake {
 
-std::string window_features(const PressureWindow& window, std::size_t port_count, int min_samples,
+std::string broken_port(const Eigen::MatrixXd& p, const WakeFitOptions& o) {
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    const double peak = p.row(i).cwiseAbs().maxCoeff();
+    if (peak > o.max_plausible_pa)
+      return "pressure port " + std::to_string(i) + " reads " + std::to_string(static_cast<long>(peak)) +
+             " Pa: saturated or broken";
+    if (o.stuck_run_samples >= 2 && p.cols() >= o.stuck_run_samples) {
+      const double last = p(i, p.cols() - 1);
+      bool stuck = true;
+      for (Eigen::Index c = p.cols() - o.stuck_run_samples; c < p.cols() && stuck; ++c) stuck = p(i, c) == last;
+      if (stuck)
+        return "pressure port " + std::to_string(i) + " is stuck (its last " + std::to_string(o.stuck_run_samples) +
+               " samples are identical)";
+    }
+  }
+  return {};
+}
+
+std::string window_features(const PressureWindow& window, std::size_t port_count, const WakeFitOptions& o,
                             WindowFeatures& out) {
+  const int min_samples = o.min_samples;
   const Eigen::MatrixXd& p = window.p_rel_pa;
   if (p.rows() == 0 || p.cols() == 0) return "empty pressure window";
   if (static_cast<std::size_t>(p.rows()) != port_count)
@@ -17,6 +36,7 @@ std::string window_features(const PressureWindow& window, std::size_t port_count
            std::to_string(std::max(min_samples, 2)) + " needed";
   if (!p.allFinite()) return "pressure window holds NaN or infinite samples";
   if (!std::isfinite(window.period_s) || window.period_s <= 0) return "pressure window period is not positive";
+  if (std::string broken = broken_port(p, o); !broken.empty()) return broken;
   const Eigen::Index n = p.cols();
   out.mean_pa = p.rowwise().mean();
   const Eigen::MatrixXd diff = p.rightCols(n - 1) - p.leftCols(n - 1);

@@ -21,9 +21,13 @@ struct WindowFeatures {
 };
 
 /// Computes the features, or returns why the window cannot be used (wrong size, too short,
-/// NaN or infinite samples, a bad period). An empty string means `out` is filled.
-std::string window_features(const PressureWindow& window, std::size_t port_count, int min_samples,
+/// NaN or infinite samples, a bad period, a saturated or stuck port: o.max_plausible_pa,
+/// o.stuck_run_samples). An empty string means `out` is filled.
+std::string window_features(const PressureWindow& window, std::size_t port_count, const WakeFitOptions& o,
                             WindowFeatures& out);
+
+/// Why a port of the window is broken ("port 4 is stuck ..."), or empty when every port is live.
+std::string broken_port(const Eigen::MatrixXd& p_rel_pa, const WakeFitOptions& o);
 
 /// The detection statistic: squared one-sided z-scores of the ports' average mean (a wake only
 /// raises the load on ports facing it) and of their average squared fluctuation, against the

@@ -79,6 +79,8 @@ std::vector<Problem> WakeFitOptions::validate() const {
   range(p, search_x_m, "search_x_m");
   range(p, search_y_m, "search_y_m");
   p.require(min_samples >= 4, "min_samples", "must be >= 4 (got " + std::to_string(min_samples) + ")");
+  p.require(max_plausible_pa > 0, "max_plausible_pa", "must be > 0 (got " + format_number(max_plausible_pa) + ")");
+  p.require(stuck_run_samples == 0 || stuck_run_samples >= 2, "stuck_run_samples", "must be 0 (off) or >= 2");
   p.require(std::isfinite(detection_false_alarm) && detection_false_alarm > 0 && detection_false_alarm < 0.5,
             "detection_false_alarm", "must be in (0, 0.5) (got " + format_number(detection_false_alarm) + ")");
   p.require(std::isfinite(model_error_fraction) && model_error_fraction >= 0, "model_error_fraction",
@@ -113,7 +115,7 @@ std::unique_ptr<Estimator> WakeFitEstimator::clone() const { return std::make_un
 
 double WakeFitEstimator::detection_statistic(const PressureWindow& window) const {
   wake::WindowFeatures f;
-  if (!wake::window_features(window, geometry_->ports.size(), options_.min_samples, f).empty())
+  if (!wake::window_features(window, geometry_->ports.size(), options_, f).empty())
     return std::numeric_limits<double>::quiet_NaN();
   return wake::detection_statistic(f, options_.noise);
 }
@@ -124,7 +126,7 @@ double WakeFitEstimator::detection_threshold() const {
 
 WakeHypothesisFit WakeFitEstimator::fit_hypothesis(const PressureWindow& window, int direction) const {
   wake::WindowFeatures f;
-  if (!wake::window_features(window, geometry_->ports.size(), options_.min_samples, f).empty()) return {};
+  if (!wake::window_features(window, geometry_->ports.size(), options_, f).empty()) return {};
   const auto data = wake::frame_data(f, options_.noise, options_.model_error_fraction);
   const auto c = wake::pack(options_.jet);
   return wake::fit_hypothesis(geometry_->ports, data, c.data(), direction, options_);
@@ -147,7 +149,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 Estimate WakeFitEstimator::estimate_impl(const Observation& obs) {
   const auto t0 = std::chrono::steady_clock::now();
   wake::WindowFeatures f;
-  const std::string why = wake::window_features(*obs.pressure, geometry_->ports.size(), options_.min_samples, f);
+  const std::string why = wake::window_features(*obs.pressure, geometry_->ports.size(), options_, f);
   if (!why.empty()) return Estimate::invalid(why);
   const double stat = wake::detection_statistic(f, options_.noise);
   const double threshold = detection_threshold();

@@ -98,7 +98,7 @@ void run_split(const data::DatasetReader& reader, const Split& split) {
             wake::predict(g, wake::jets_for(h), h == static_cast<int>(t.direction) ? tp.data() : fit.pose.data(),
                           cc.data(), m.data(), v.data());
             wake::WindowFeatures wf;
-            wake::window_features(*obs.pressure, 9, 16, wf);
+            wake::window_features(*obs.pressure, 9, WakeFitOptions{}, wf);
             std::printf("      %s obs mean", h == static_cast<int>(t.direction) ? "TRUTH" : "fit");
             for (int k = 0; k < 9; ++k) std::printf(" %5.1f/%5.1f", wf.mean_pa[k], m[k]);
             std::printf("\n      fl");

@@ -135,7 +135,7 @@ struct Fixture {
   Fixture() {
     const TestLeader leader{1.02, 0.75, true, true};
     wake::WindowFeatures wf;
-    EXPECT_EQ(wake::window_features({synthetic_window(rig, &leader, 3), 0.5, 0.0}, 9, 16, wf), "");
+    EXPECT_EQ(wake::window_features({synthetic_window(rig, &leader, 3), 0.5, 0.0}, 9, WakeFitOptions{}, wf), "");
     f = wake::frame_data(wf, o.noise, 0.2);
   }
 };
@@ -274,6 +274,26 @@ TEST(WakeFit, BrokenWindowsAreInvalidWithAReason) {
   Observation bad_period = observation(good);
   bad_period.pressure->period_s = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(est.estimate(bad_period).valid);
+}
+
+// A stuck or saturated port (the faults variant's pressure_stuck, pressure_saturated) is a broken
+// sensor, not a wake: the window is refused with the port named, so a fused pipeline falls back.
+TEST(WakeFit, StuckOrSaturatedPortIsABrokenSensorNotAWake) {
+  const SensorRig rig = SensorRig::paper_default();
+  WakeFitEstimator est("wake_fit", matched_options(), rig);
+  const TestLeader leader{1.0, 0.75, true, true};
+  const Eigen::MatrixXd good = synthetic_window(rig, &leader, 1);
+  ASSERT_TRUE(est.estimate(observation(good)).valid);
+  Eigen::MatrixXd saturated = good, stuck = good;
+  saturated.block(8, 50, 1, 14).setConstant(98000.0);  // full scale from sample 50
+  stuck.block(4, 40, 1, 24).setConstant(stuck(4, 40));  // holds its value from sample 40
+  const Estimate a = est.estimate(observation(saturated));
+  EXPECT_FALSE(a.valid);
+  EXPECT_NE(a.invalid_reason.find("port 8"), std::string::npos) << a.invalid_reason;
+  EXPECT_NE(a.invalid_reason.find("saturated"), std::string::npos) << a.invalid_reason;
+  const Estimate b = est.estimate(observation(stuck));
+  EXPECT_FALSE(b.valid);
+  EXPECT_NE(b.invalid_reason.find("port 4 is stuck"), std::string::npos) << b.invalid_reason;
 }
 
 TEST(WakeFit, DetectionThresholdHasItsFalseAlarmRate) {

@@ -93,6 +93,12 @@ struct WakeFitOptions {
   std::array<double, 2> search_x_m = {0.2, 1.8};  ///< where the leader may be (world x)
   std::array<double, 2> search_y_m = {0.6, 2.2};  ///< and world y (beyond the head)
   int min_samples = 16;               ///< shortest usable window
+  /// A port whose relative pressure exceeds this anywhere in the window is broken (saturated or
+  /// failed), not feeling a wake: 0.5 rho u^2 is 4.5 kPa even for a 3 m/s jet.
+  double max_plausible_pa = 5000.0;
+  /// This many identical samples at the end of the window: the port is stuck (a live port's
+  /// few-pascal noise never repeats that long).
+  int stuck_run_samples = 10;
   double detection_false_alarm = 0.001;  ///< still-water probability of declaring a wake
   double model_error_fraction = 0.15; ///< model error SD per Pa of signal (calibrated)
   double temperature = 1.0;           ///< softmax temperature on the hypothesis costs (calibrated)
@@ -130,6 +136,8 @@ struct WakeFitOptions {
     v("search_x_m", search_x_m, "world x range the leader may occupy [m]");
     v("search_y_m", search_y_m, "world y range the leader may occupy [m]");
     v("min_samples", min_samples, "shortest usable pressure window [samples]");
+    v("max_plausible_pa", max_plausible_pa, "a port beyond this |relative pressure| is broken, the window unusable [Pa]");
+    v("stuck_run_samples", stuck_run_samples, "identical trailing samples that mark a port as stuck");
     v("detection_false_alarm", detection_false_alarm, "still-water probability of declaring a wake");
     v("model_error_fraction", model_error_fraction, "model error SD per Pa of signal");
     v("temperature", temperature, "softmax temperature on the hypothesis costs");
