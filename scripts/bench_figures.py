@@ -38,6 +38,18 @@ def grid(n):
     return (n + cols - 1) // cols, cols
 
 
+def save(fig, out, title=None, axes=None, used=0):
+    """Hides the unused cells of a subplot grid, titles, saves at 110 dpi and closes `fig`."""
+    if axes is not None:
+        for ax in list(axes.flat)[used:]:
+            ax.axis("off")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
 def scatter(rows, estimators, protocol, out):
     nr, nc = grid(len(estimators))
     fig, axes = plt.subplots(nr, nc, figsize=(4.2 * nc, 5.0 * nr), squeeze=False)
@@ -56,12 +68,7 @@ def scatter(rows, estimators, protocol, out):
         ax.set_aspect("equal")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
-    for ax in list(axes.flat)[len(estimators):]:
-        ax.axis("off")
-    fig.suptitle(f"Estimates by location ({protocol}); + marks the truth")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out, f"Estimates by location ({protocol}); + marks the truth", axes, len(estimators))
 
 
 def violin(rows, estimators, protocol, out):
@@ -84,9 +91,7 @@ def violin(rows, estimators, protocol, out):
     ax.set_xticklabels([e for _, e in labels], fontsize=8)
     ax.set_ylabel("estimated d (L 0, S 0.5, R 1)")
     ax.set_title(f"d per true action L / S / R ({protocol}, valid estimates)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def confusion(metrics, estimators, protocol, out):
@@ -110,12 +115,7 @@ def confusion(metrics, estimators, protocol, out):
         ax.set_xlabel("estimated")
         ax.set_ylabel("true")
         ax.set_title(est, fontsize=9)
-    for ax in list(axes.flat)[len(estimators):]:
-        ax.axis("off")
-    fig.suptitle(f"Direction confusion ({protocol}, valid estimates)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out, f"Direction confusion ({protocol}, valid estimates)", axes, len(estimators))
 
 
 def error_vs_range(rows, estimators, protocol, out):
@@ -136,9 +136,7 @@ def error_vs_range(rows, estimators, protocol, out):
     ax.set_title(f"Error against range ({protocol})")
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save(fig, out)
 
 
 def main():
