@@ -1,8 +1,17 @@
 #include "trifuse/core/estimate.hpp"
 
+#include <cmath>
+
+#include <Eigen/Dense>
+
 #include <algorithm>
 
 namespace trifuse {
+
+bool is_finite_spd(const Eigen::Matrix2d& C) {
+  if (!C.allFinite() || std::abs(C(0, 1) - C(1, 0)) > 1e-9 * (std::abs(C(0, 0)) + std::abs(C(1, 1)))) return false;
+  return C(0, 0) > 0 && C.determinant() > 0;  // Sylvester's criterion for 2x2
+}
 
 Estimate Estimate::invalid(std::string reason) {
   Estimate e;

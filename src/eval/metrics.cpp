@@ -76,10 +76,8 @@ bool is_internal_error(const Estimate& e) {
 double mahalanobis2(const Estimate& e, const GroundTruth& truth) {
   const Eigen::Matrix2d& C = e.covariance_m2;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!C.allFinite() || std::abs(C(0, 1) - C(1, 0)) > 1e-9 * (std::abs(C(0, 0)) + std::abs(C(1, 1)) + 1e-300))
-    return nan;
-  Eigen::LLT<Eigen::Matrix2d> llt(C);
-  if (llt.info() != Eigen::Success) return nan;
+  if (!is_finite_spd(C)) return nan;
+  const Eigen::LLT<Eigen::Matrix2d> llt(C);
   const Eigen::Vector2d r = e.position_world_m - Eigen::Vector2d(truth.x_m, truth.y_m);
   return r.dot(llt.solve(r));
 }

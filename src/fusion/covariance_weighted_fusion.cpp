@@ -72,7 +72,7 @@ Estimate CovarianceWeightedFusion::estimate_impl(const Observation& obs) {
   std::vector<std::size_t> item_member;
   for (std::size_t i = 0; i < members().size(); ++i) {
     Estimate e = members()[i].estimate(obs);
-    if (e.valid && !is_spd(e.covariance_m2)) e = Estimate::invalid("covariance is not finite SPD");
+    if (e.valid && !is_finite_spd(e.covariance_m2)) e = Estimate::invalid("covariance is not finite SPD");
     if (e.valid) {
       items.push_back({e.position_world_m, e.covariance_m2});
       item_member.push_back(i);

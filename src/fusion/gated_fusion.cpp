@@ -27,7 +27,7 @@ Estimate GatedFusion::estimate_impl(const Observation& obs) {
   for (std::size_t i = 0; i < members().size(); ++i) {
     Estimator& m = members()[i];
     Estimate e = m.estimate(obs);
-    if (e.valid && options_.require_covariance && !is_spd(e.covariance_m2)) {
+    if (e.valid && options_.require_covariance && !is_finite_spd(e.covariance_m2)) {
       e = Estimate::invalid("covariance is not finite SPD");
     }
     if (e.valid) {

@@ -107,7 +107,7 @@ Estimate KalmanFusion::estimate_impl(const Observation& obs) {
 
   const Estimate m = member().estimate(obs);
   filter_.predict(obs.t_s);
-  const bool usable = m.valid && is_spd(m.covariance_m2) && m.position_world_m.allFinite();
+  const bool usable = m.valid && is_finite_spd(m.covariance_m2) && m.position_world_m.allFinite();
   if (usable) accept(obs, m);
   if (!filter_.initialized())
     return Estimate::invalid("no valid measurement yet (" + member().name() + ": " + m.invalid_reason + ")");

@@ -72,9 +72,5 @@ std::array<double, 3> combine_direction(const std::vector<std::array<double, 3>>
 
 double expected_d(const std::array<double, 3>& p) { return 0.5 * p[1] + p[2]; }
 
-bool is_spd(const Eigen::Matrix2d& C) {
-  if (!C.allFinite() || std::abs(C(0, 1) - C(1, 0)) > 1e-9 * (std::abs(C(0, 0)) + std::abs(C(1, 1)))) return false;
-  return C(0, 0) > 0 && C.determinant() > 0;
-}
 
 }  // namespace trifuse::fusion

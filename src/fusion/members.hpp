@@ -47,7 +47,5 @@ std::array<double, 3> combine_direction(const std::vector<std::array<double, 3>>
 /// The paper's scalar d as the expected value of P(L) 0 + P(S) 0.5 + P(R) 1.
 double expected_d(const std::array<double, 3>& p);
 
-/// True when `C` is finite, symmetric and positive definite.
-bool is_spd(const Eigen::Matrix2d& C);
 
 }  // namespace trifuse::fusion

@@ -134,12 +134,6 @@ WakeHypothesisFit WakeFitEstimator::fit_hypothesis(const PressureWindow& window,
 
 namespace {
 
-bool symmetric_positive_definite(const Eigen::Matrix2d& m) {
-  if (!m.allFinite() || std::abs(m(0, 1) - m(1, 0)) > 1e-12 * (1 + m.cwiseAbs().maxCoeff())) return false;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(m);
-  return es.eigenvalues().minCoeff() > 0;
-}
-
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -169,7 +163,7 @@ Estimate WakeFitEstimator::estimate_impl(const Observation& obs) {
   Estimate e;
   e.covariance_m2 = options_.covariance_scale * sol.covariance_m2;
   e.covariance_m2(1, 0) = e.covariance_m2(0, 1);
-  if (!symmetric_positive_definite(e.covariance_m2))
+  if (!is_finite_spd(e.covariance_m2))
     return Estimate::invalid("wake fit covariance is not positive definite");
   e.valid = true;
   e.position_world_m = sol.mean_m;

@@ -14,6 +14,10 @@
 
 namespace trifuse {
 
+/// True when `C` is a usable covariance: finite, symmetric and positive definite. The one test
+/// the contract, fusion gating and coverage95 all apply.
+bool is_finite_spd(const Eigen::Matrix2d& C);
+
 /// Where an estimator's time went for one observation.
 struct EstimateTimings {
   double total_ms = 0.0;                                   ///< whole estimate() call
