@@ -95,7 +95,7 @@ endif()
 if(TRIFUSE_WITH_TORCH)
   trifuse_add_layer(learned
     PUBLIC_DEPS trifuse::core
-    PRIVATE_DEPS ${TORCH_LIBRARIES} opencv_imgproc)
+    PRIVATE_DEPS ${TORCH_LIBRARIES} opencv_imgproc nlohmann_json::nlohmann_json spdlog::spdlog)
   # Private headers (LibTorch modules) live beside the sources, as "learned/xxx.hpp".
   target_include_directories(trifuse_learned PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 endif()
@@ -110,6 +110,7 @@ endif()
 trifuse_add_layer(eval
   PUBLIC_DEPS trifuse::core trifuse::data trifuse::sim ${TRIFUSE_EVAL_ESTIMATOR_LAYERS}
   PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog)
+target_include_directories(trifuse_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 if(TRIFUSE_BUILD_GEOMETRY)
   target_compile_definitions(trifuse_eval PRIVATE TRIFUSE_HAS_GEOMETRY=1)
 endif()

@@ -1,5 +1,5 @@
-// train and estimate: their layers (learned, fusion) come in later issues. Until
-// then each says so and exits 2, so scripts can tell "not yet" from "failed".
+// estimate: its layer comes in a later issue. Until then it says so and exits 2, so scripts can
+// tell "not yet" from "failed".
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
@@ -19,8 +19,6 @@ void add_pending(CLI::App& app, int& exit_code, const std::string& name, const s
 }  // namespace
 
 void add_pending_commands(CLI::App& app, int& exit_code) {
-  add_pending(app, exit_code, "train",
-              "Train a learned estimator on a dataset (CONFIG names the model, data and recipe).", "learned");
   add_pending(app, exit_code, "estimate",
               "Run one estimator over a dataset or a live stream and print its estimates.", "fusion");
 }

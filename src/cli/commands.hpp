@@ -16,7 +16,8 @@ void add_simulate_command(CLI::App& app, int& exit_code);
 void add_dataset_command(CLI::App& app, int& exit_code);
 void add_info_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
-/// train and estimate: their layers come in later issues.
+void add_train_command(CLI::App& app, int& exit_code);
+/// estimate: its layer comes in a later issue.
 void add_pending_commands(CLI::App& app, int& exit_code);
 
 /// Adds `--set KEY=VALUE` (repeatable) to a subcommand.

@@ -1,6 +1,9 @@
 #include "trifuse/data/dataset_source.hpp"
 
+#include <fstream>
 #include <numeric>
+#include <sstream>
+
 
 #include "trifuse/core/error.hpp"
 
@@ -51,6 +54,24 @@ void DatasetSource::for_each(const Visitor& visit) const {
       visit(obs, c.truth_at(obs.t_s));
     }
   }
+}
+
+}  // namespace trifuse::data
+
+namespace trifuse::data {
+
+std::string DatasetSource::content_key() const {
+  std::ostringstream key;
+  std::ifstream header(reader_.dir() + "/dataset.yaml", std::ios::binary);
+  // The modality switches are left out: they choose which parts are delivered, not their values.
+  key << header.rdbuf() << "\n--\nwindow " << options_.pressure_window_samples << " x " << options_.pressure_period_s
+      << " s, max range age " << options_.max_range_age_s << " s\n--\n";
+  for (std::size_t i = 0; i < case_ids_.size(); ++i) {
+    key << case_ids_[i] << ':';
+    for (const std::size_t f : frames_[i]) key << ' ' << f;
+    key << '\n';
+  }
+  return key.str();
 }
 
 }  // namespace trifuse::data

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -21,6 +22,7 @@
 #include "trifuse/eval/dataset_cache.hpp"
 #include "trifuse/eval/protocol.hpp"
 #include "trifuse/eval/visibility.hpp"
+#include "eval/fitting.hpp"
 
 namespace trifuse::eval {
 
@@ -28,66 +30,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// A dataset opened once: its reader, every case, and eval's noise measurements of each case.
-struct OpenDataset {
-  std::unique_ptr<data::DatasetReader> reader;
-  std::vector<data::CaseReader> cases;
-  std::vector<CaseNoise> noise;
-};
-
-OpenDataset open_dataset(const std::string& dir, const EvalOptions& eval) {
-  OpenDataset d;
-  d.reader = std::make_unique<data::DatasetReader>(dir);
-  const SensorRig& rig = d.reader->header().rig;
-  for (const auto& id : d.reader->case_ids()) {
-    d.cases.push_back(d.reader->open_case(id));
-    d.noise.push_back(measure_case_noise(d.cases.back(), rig.rangers.size(), rig.pressure_ports.size(),
-                                         eval.range_noise_window_m));
-  }
-  return d;
-}
-
-// A LabelledSource that reports the observations of the first pass over it to the progress
-// callback (an estimator may pass over its training data more than once).
-class ProgressSource : public LabelledSource {
- public:
-  ProgressSource(const LabelledSource& inner, const BenchProgress& p) : inner_(inner), p_(p) {}
-  std::size_t size() const override { return inner_.size(); }
-  void for_each(const Visitor& visit) const override {
-    inner_.for_each([&](const Observation& o, const GroundTruth& t) {
-      visit(o, t);
-      if (p_.tick && visited_ < inner_.size()) p_.tick(1);
-      ++visited_;
-    });
-  }
-
- private:
-  const LabelledSource& inner_;
-  const BenchProgress& p_;
-  mutable std::size_t visited_ = 0;
-};
-
-data::ObservationOptions fit_observation_options(Modalities m) {
-  data::ObservationOptions o;
-  o.camera = m.contains(Modality::kCamera);
-  o.load_images = o.camera;
-  o.acoustic = m.contains(Modality::kAcoustic);
-  o.pressure = m.contains(Modality::kPressure);
-  return o;
-}
-
-void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress) {
-  std::vector<std::string> ids;
-  std::vector<std::vector<std::size_t>> frames;
-  for (const auto& c : split.train) {
-    ids.push_back(d.cases[c.case_index].id());
-    frames.push_back(c.frames);
-  }
-  const data::DatasetSource source(*d.reader, ids, frames, fit_observation_options(e.fit_modalities()));
-  const ProgressSource counted(source, progress);
-  e.fit(counted);
-}
 
 // Every estimator of the config, fitted on `split`, once per worker.
 struct Fleet {
@@ -136,8 +78,22 @@ std::vector<std::vector<Prediction>> run_case(std::vector<std::unique_ptr<Estima
   const SensorRig& rig = d.reader->header().rig;
   for (auto& e : worker) e->reset();
   std::vector<std::vector<Prediction>> out(worker.size());
+  const Modalities all = Modalities::all();
   for (std::size_t frame : cf.frames) {
-    const Observation obs = cr.observation(frame);
+    // One observation per pressure-window shape the estimators ask for (usually one).
+    std::map<PressureWindowShape, Observation> by_window;
+    for (const auto& e : worker)
+      if (!by_window.count(e->pressure_window()))
+        by_window.emplace(e->pressure_window(), cr.observation(frame, observation_options(*e, all)));
+    // Eval's own measurements (wake ratio, CRLB) read the default window, decoded without images
+    // when no estimator asked for it.
+    const PressureWindowShape eval_window{};
+    if (!by_window.count(eval_window)) {
+      data::ObservationOptions numeric;
+      numeric.load_images = numeric.camera = false;
+      by_window.emplace(eval_window, cr.observation(frame, numeric));
+    }
+    const Observation& obs = by_window.at(eval_window);
     Prediction base;
     base.protocol = protocol;
     base.case_id = cr.id();
@@ -152,7 +108,7 @@ std::vector<std::vector<Prediction>> run_case(std::vector<std::unique_ptr<Estima
     for (std::size_t e = 0; e < worker.size(); ++e) {
       Prediction p = base;
       p.estimator = worker[e]->name();
-      p.estimate = worker[e]->estimate(obs);
+      p.estimate = worker[e]->estimate(by_window.at(worker[e]->pressure_window()));
       p.estimate.timings.stages_ms.clear();
       out[e].push_back(std::move(p));
     }

@@ -10,6 +10,7 @@ MemberFusion::MemberFusion(std::string name, std::unique_ptr<Members> members)
 MemberFusion::~MemberFusion() = default;
 
 Modalities MemberFusion::fit_modalities() const { return members_->fit_modalities(); }
+PressureWindowShape MemberFusion::pressure_window() const { return members_->pressure_window(); }
 void MemberFusion::fit(const LabelledSource& train) { members_->fit(train); }
 void MemberFusion::reset() { members_->reset(); }
 

@@ -11,6 +11,9 @@ namespace trifuse::fusion {
 
 namespace {
 std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+std::string describe(const PressureWindowShape& w) {
+  return std::to_string(w.samples) + " samples " + std::to_string(w.period_s) + " s apart";
+}
 }  // namespace
 
 Members::Members(const YAML::Node& list, const EstimatorSpec& spec, const std::string& key) {
@@ -19,6 +22,15 @@ Members::Members(const YAML::Node& list, const EstimatorSpec& spec, const std::s
   if (!list.IsSequence() || list.size() == 0) throw ConfigError({where + ": must be a non-empty list of {type: ...}"});
   for (std::size_t i = 0; i < list.size(); ++i)
     list_.push_back(spec.registry->create(list[i], *spec.rig, spec.source, join(spec.path, key) + "[" + std::to_string(i) + "]"));
+  for (const auto& e : list_)
+    if (e->pressure_window() != list_.front()->pressure_window())
+      throw ConfigError({where + ": members " + list_.front()->name() + " and " + e->name() +
+                         " read different pressure windows (" + describe(list_.front()->pressure_window()) + " vs " +
+                         describe(e->pressure_window()) + "); the observation carries one"});
+}
+
+PressureWindowShape Members::pressure_window() const {
+  return list_.empty() ? PressureWindowShape{} : list_.front()->pressure_window();
 }
 
 Members Members::single(const YAML::Node& node, const EstimatorSpec& spec, const std::string& key) {

@@ -27,6 +27,8 @@ class Members {
   Estimator& operator[](std::size_t i) { return *list_[i]; }
   const Estimator& operator[](std::size_t i) const { return *list_[i]; }
 
+  /// The pressure window every member reads (the constructor refuses members that differ).
+  PressureWindowShape pressure_window() const;
   /// What the members need together to be fitted.
   Modalities fit_modalities() const;
   void fit(const LabelledSource& train);

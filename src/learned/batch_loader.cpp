@@ -3,6 +3,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "trifuse/learned/sample_cache.hpp"
@@ -31,18 +32,32 @@ struct BatchLoader::State {
   std::vector<std::thread> threads;
 };
 
+namespace {
+std::vector<std::size_t> all_samples(const SampleCache& cache) {
+  std::vector<std::size_t> o(cache.size());
+  for (std::size_t i = 0; i < o.size(); ++i) o[i] = i;
+  return o;
+}
+}  // namespace
+
 BatchLoader::BatchLoader(const SampleCache& cache, std::size_t batch_size, bool shuffle, std::uint64_t seed,
                          int workers)
-    : cache_(cache), batch_size_(std::max<std::size_t>(batch_size, 1)), shuffle_(shuffle), seed_(seed),
-      workers_(std::max(workers, 0)) {}
+    : BatchLoader(cache, all_samples(cache), batch_size, shuffle, seed, workers) {}
+
+BatchLoader::BatchLoader(const SampleCache& cache, std::vector<std::size_t> subset, std::size_t batch_size,
+                         bool shuffle, std::uint64_t seed, int workers)
+    : cache_(cache), subset_(std::move(subset)), batch_size_(std::max<std::size_t>(batch_size, 1)),
+      shuffle_(shuffle), seed_(seed), workers_(std::max(workers, 0)) {
+  for (std::size_t i : subset_)
+    if (i >= cache_.size()) throw std::out_of_range("BatchLoader: sample index beyond the cache");
+}
 
 BatchLoader::~BatchLoader() { stop(); }
 
-std::size_t BatchLoader::batches_per_epoch() const { return (cache_.size() + batch_size_ - 1) / batch_size_; }
+std::size_t BatchLoader::batches_per_epoch() const { return (subset_.size() + batch_size_ - 1) / batch_size_; }
 
 std::vector<std::size_t> BatchLoader::order(std::uint64_t epoch) const {
-  std::vector<std::size_t> o(cache_.size());
-  for (std::size_t i = 0; i < o.size(); ++i) o[i] = i;
+  std::vector<std::size_t> o = subset_;
   if (!shuffle_) return o;
   std::uint64_t state = mix(mix(seed_) ^ mix(epoch + 1));
   for (std::size_t i = o.size(); i > 1; --i) {

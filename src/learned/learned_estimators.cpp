@@ -1,11 +1,9 @@
 #include "trifuse/learned/learned_estimators.hpp"
 
+#include "trifuse/learned/learned_estimator.hpp"
+
 namespace trifuse::learned {
 
-void register_learned_estimators(EstimatorRegistry& registry) {
-  // learned_estimator (a trained checkpoint behind the Estimator interface) is added here with
-  // issue 7 part 6; the layer has no estimator type before it.
-  (void)registry;
-}
+void register_learned_estimators(EstimatorRegistry& registry) { register_learned_estimator(registry); }
 
 }  // namespace trifuse::learned

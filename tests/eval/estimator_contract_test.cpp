@@ -26,19 +26,28 @@ std::vector<std::string> registered_types() {
 // The strategies need members: they get every single estimator type of the build.
 const std::set<std::string> kStrategies = {"gated", "covariance_weighted", "kalman"};
 
+// `{type: T}`, with the options that keep a learned network's training to seconds here.
+YAML::Node estimator_node(const std::string& type) {
+  YAML::Node node;
+  node["type"] = type;
+  if (type == "learned_net") {
+    node["model_set"].push_back("input.size_px=32");
+    node["train"]["epochs"] = 1;
+    node["train"]["batch_size"] = 8;
+    node["train"]["threads"] = 1;
+    node["preprocess_workers"] = 1;
+  }
+  return node;
+}
+
 class EstimatorContract : public ::testing::TestWithParam<std::string> {
  protected:
   std::unique_ptr<Estimator> make() const {
-    YAML::Node node;
-    node["type"] = GetParam();
+    YAML::Node node = estimator_node(GetParam());
     if (kStrategies.count(GetParam())) {
       YAML::Node members(YAML::NodeType::Sequence);
       for (const auto& t : registered_types())
-        if (!kStrategies.count(t)) {
-          YAML::Node m;
-          m["type"] = t;
-          members.push_back(m);
-        }
+        if (!kStrategies.count(t)) members.push_back(estimator_node(t));
       if (members.size() == 0) {
         YAML::Node m;
         m["type"] = "test_echo_centroid";

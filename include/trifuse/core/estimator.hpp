@@ -39,6 +39,9 @@ class Estimator {
   /// An independent copy with the same options and fitted state, for another worker thread;
   /// nullptr when the estimator cannot be copied (the harness then builds and fits a new one).
   virtual std::unique_ptr<Estimator> clone() const { return nullptr; }
+  /// The pressure window estimate() and fit() expect (the harness asks the data layer for it);
+  /// the default is the paper's 64 samples 0.5 s apart.
+  virtual PressureWindowShape pressure_window() const { return {}; }
   /// Forgets any temporal state (filters, tracks) before a new sequence.
   virtual void reset() {}
 

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 
 #include "trifuse/core/ground_truth.hpp"
 #include "trifuse/core/observation.hpp"
@@ -19,6 +20,9 @@ class LabelledSource {
   virtual std::size_t size() const = 0;
   /// Visits every observation in a fixed order.
   virtual void for_each(const Visitor& visit) const = 0;
+  /// A string that names what for_each delivers (the data, the observations chosen, how they
+  /// are assembled), so that results computed from it may be cached; "" when unknown.
+  virtual std::string content_key() const { return ""; }
 };
 
 }  // namespace trifuse

@@ -32,6 +32,19 @@ struct PressureWindow {
   double t_end_s = 0.0;
 };
 
+/// The shape of pressure window an estimator reads: `samples` columns `period_s` apart, the last
+/// at the observation's time. The data layer cuts windows to it (Estimator::pressure_window()).
+struct PressureWindowShape {
+  int samples = 64;
+  double period_s = 0.5;
+
+  bool operator==(const PressureWindowShape& o) const { return samples == o.samples && period_s == o.period_s; }
+  bool operator!=(const PressureWindowShape& o) const { return !(*this == o); }
+  bool operator<(const PressureWindowShape& o) const {
+    return samples != o.samples ? samples < o.samples : period_s < o.period_s;
+  }
+};
+
 /// One instant of sensing.
 struct Observation {
   double t_s = 0.0;     ///< time since the start of the record

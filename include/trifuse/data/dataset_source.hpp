@@ -26,6 +26,9 @@ class DatasetSource : public LabelledSource {
 
   std::size_t size() const override { return size_; }
   void for_each(const Visitor& visit) const override;
+  /// The dataset's header (dataset.yaml as written), the cases and frames chosen, and how the
+  /// pressure window and ranges are assembled (not which modalities are switched on).
+  std::string content_key() const override;
 
   const std::vector<std::string>& case_ids() const { return case_ids_; }
   const ObservationOptions& options() const { return options_; }

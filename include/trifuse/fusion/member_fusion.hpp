@@ -18,6 +18,8 @@ class MemberFusion : public Estimator {
   std::string name() const override { return name_; }
   Modalities required() const override { return Modalities(); }
   Modalities fit_modalities() const override;
+  /// The members' common pressure window.
+  PressureWindowShape pressure_window() const override;
   void fit(const LabelledSource& train) override;
   /// Resets every member; strategies with state of their own extend it.
   void reset() override;

@@ -6,9 +6,7 @@
 
 namespace trifuse::learned {
 
-/// Adds the learned layer's estimator types to `registry`. The network estimator
-/// (learned_estimator, issue 7 part 6) registers here once it exists; until then the layer
-/// provides the heatmaps, the network and its cost summary, and no estimator type.
+/// Adds the learned layer's estimator types to `registry`: `learned_net` (LearnedEstimator).
 void register_learned_estimators(EstimatorRegistry& registry);
 
 }  // namespace trifuse::learned

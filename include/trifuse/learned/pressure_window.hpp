@@ -11,10 +11,7 @@ namespace trifuse::learned {
 
 /// A window shape to ask the data layer for (data::ObservationOptions' pressure_window_samples
 /// and pressure_period_s).
-struct PressureWindowRequest {
-  int samples = 0;
-  double period_s = 0.0;
-};
+using PressureWindowRequest = PressureWindowShape;
 
 /// The network's pressure input.
 class PressureWindowSpec {

@@ -76,6 +76,9 @@ struct BatchBuffers {
 class BatchLoader {
  public:
   BatchLoader(const SampleCache& cache, std::size_t batch_size, bool shuffle, std::uint64_t seed, int workers);
+  /// Batches of the samples `subset` (cache indices) only, e.g. a training or validation part.
+  BatchLoader(const SampleCache& cache, std::vector<std::size_t> subset, std::size_t batch_size, bool shuffle,
+              std::uint64_t seed, int workers);
   ~BatchLoader();
   BatchLoader(const BatchLoader&) = delete;
   BatchLoader& operator=(const BatchLoader&) = delete;
@@ -85,12 +88,14 @@ class BatchLoader {
   /// The next batch of the epoch into `out`; false when the epoch is over. The last may be short.
   bool next(BatchBuffers& out);
   std::size_t batches_per_epoch() const;
-  /// The sample order of `epoch`: a seeded Fisher-Yates permutation (identity without shuffle).
+  /// The sample order of `epoch`: a seeded Fisher-Yates permutation of the samples (their cache
+  /// order without shuffle).
   std::vector<std::size_t> order(std::uint64_t epoch) const;
 
  private:
   struct State;
   const SampleCache& cache_;
+  std::vector<std::size_t> subset_;
   std::size_t batch_size_;
   bool shuffle_;
   std::uint64_t seed_;

@@ -1,0 +1,67 @@
+#include "eval/fitting.hpp"
+
+#include "trifuse/data/dataset_source.hpp"
+
+namespace trifuse::eval {
+
+namespace {
+
+// A LabelledSource that reports the observations of the first pass over it to the progress
+// callback (an estimator may pass over its training data more than once).
+class ProgressSource : public LabelledSource {
+ public:
+  ProgressSource(const LabelledSource& inner, const BenchProgress& p) : inner_(inner), p_(p) {}
+  std::size_t size() const override { return inner_.size(); }
+  std::string content_key() const override { return inner_.content_key(); }
+  void for_each(const Visitor& visit) const override {
+    inner_.for_each([&](const Observation& o, const GroundTruth& t) {
+      visit(o, t);
+      if (p_.tick && visited_ < inner_.size()) p_.tick(1);
+      ++visited_;
+    });
+  }
+
+ private:
+  const LabelledSource& inner_;
+  const BenchProgress& p_;
+  mutable std::size_t visited_ = 0;
+};
+
+}  // namespace
+
+OpenDataset open_dataset(const std::string& dir, const EvalOptions& eval) {
+  OpenDataset d;
+  d.reader = std::make_unique<data::DatasetReader>(dir);
+  const SensorRig& rig = d.reader->header().rig;
+  for (const auto& id : d.reader->case_ids()) {
+    d.cases.push_back(d.reader->open_case(id));
+    d.noise.push_back(measure_case_noise(d.cases.back(), rig.rangers.size(), rig.pressure_ports.size(),
+                                         eval.range_noise_window_m));
+  }
+  return d;
+}
+
+data::ObservationOptions observation_options(const Estimator& e, Modalities m) {
+  data::ObservationOptions o;
+  o.pressure_window_samples = e.pressure_window().samples;
+  o.pressure_period_s = e.pressure_window().period_s;
+  o.camera = m.contains(Modality::kCamera);
+  o.load_images = o.camera;
+  o.acoustic = m.contains(Modality::kAcoustic);
+  o.pressure = m.contains(Modality::kPressure);
+  return o;
+}
+
+void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress) {
+  std::vector<std::string> ids;
+  std::vector<std::vector<std::size_t>> frames;
+  for (const auto& c : split.train) {
+    ids.push_back(d.cases[c.case_index].id());
+    frames.push_back(c.frames);
+  }
+  const data::DatasetSource source(*d.reader, ids, frames, observation_options(e, e.fit_modalities()));
+  const ProgressSource counted(source, progress);
+  e.fit(counted);
+}
+
+}  // namespace trifuse::eval

@@ -1,0 +1,33 @@
+// What trifuse bench and trifuse train share: a dataset opened once, the observation options an
+// estimator asks for, and fitting an estimator on a split's training frames. Private to src/eval.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/data/case_reader.hpp"
+#include "trifuse/data/dataset_reader.hpp"
+#include "trifuse/data/observation_options.hpp"
+#include "trifuse/eval/bench.hpp"
+#include "trifuse/eval/case_noise.hpp"
+#include "trifuse/eval/protocol.hpp"
+
+namespace trifuse::eval {
+
+/// A dataset opened once: its reader, every case, and eval's noise measurements of each case.
+struct OpenDataset {
+  std::unique_ptr<data::DatasetReader> reader;
+  std::vector<data::CaseReader> cases;
+  std::vector<CaseNoise> noise;
+};
+
+OpenDataset open_dataset(const std::string& dir, const EvalOptions& eval);
+
+/// What the data layer assembles for `e`: its pressure window, and only the modalities `m`.
+data::ObservationOptions observation_options(const Estimator& e, Modalities m);
+
+/// Fits `e` on the training frames of `split`, reporting the first pass to `progress`.
+void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress);
+
+}  // namespace trifuse::eval

@@ -1,0 +1,84 @@
+#include "trifuse/eval/train_run.hpp"
+
+#include <chrono>
+#include <filesystem>
+
+#include <spdlog/spdlog.h>
+
+#include "eval/fitting.hpp"
+#include "trifuse/core/error.hpp"
+#include "trifuse/eval/builtin_estimators.hpp"
+#include "trifuse/eval/dataset_cache.hpp"
+
+namespace trifuse::eval {
+
+namespace {
+
+std::string name_of(const YAML::Node& node) {
+  return node["name"] ? node["name"].as<std::string>() : node["type"].as<std::string>("");
+}
+
+std::size_t find_estimator(const ExperimentConfig& cfg, const std::string& wanted) {
+  std::string names;
+  for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
+    const YAML::Node& n = cfg.estimators[i];
+    const bool learned = n["type"] && n["type"].as<std::string>() == "learned_net";
+    if (learned) names += (names.empty() ? "" : ", ") + name_of(n);
+    if (wanted.empty() ? learned : name_of(n) == wanted) {
+      if (!learned)
+        throw ConfigError({cfg.source + ": estimators[" + std::to_string(i) + "] (" + wanted +
+                           ") is not a learned_net; trifuse train trains networks"});
+      return i;
+    }
+  }
+  throw ConfigError({cfg.source + ": no learned_net estimator" + (wanted.empty() ? "" : " named " + wanted) +
+                     " (learned ones: " + (names.empty() ? "none" : names) + ")"});
+}
+
+const ProtocolSpec& find_protocol(const ExperimentConfig& cfg, const std::string& wanted) {
+  std::string names;
+  for (const auto& p : cfg.protocols) {
+    if (wanted.empty() || p.result_name() == wanted) return p;
+    names += (names.empty() ? "" : ", ") + p.result_name();
+  }
+  throw ConfigError({cfg.source + ": no protocol " + wanted + " (there are: " + names + ")"});
+}
+
+}  // namespace
+
+TrainRunResult run_training(const ExperimentConfig& cfg, const TrainRequest& req, const BenchProgress& progress,
+                            const std::function<void(Estimator&)>& prepare) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t index = find_estimator(cfg, req.estimator);
+  const ProtocolSpec& spec = find_protocol(cfg, req.protocol);
+  YAML::Node node = YAML::Clone(cfg.estimators[index]);
+  node["checkpoint_dir"] = req.out_dir;
+  node["resume"] = req.resume;
+  const DatasetCacheOptions cache{cfg.cache_dir, false, req.threads};
+  const std::string ds = spec.dataset.empty() ? cfg.datasets.begin()->first : spec.dataset;
+  const OpenDataset d = open_dataset(resolve_dataset(cfg, ds, cfg.datasets.at(ds), cache), cfg.eval);
+  Split split;
+  if (spec.cross_dataset()) {
+    const std::string ts = spec.test_dataset.empty() ? ds : spec.test_dataset;
+    const OpenDataset t = open_dataset(resolve_dataset(cfg, ts, cfg.datasets.at(ts), cache), cfg.eval);
+    split = make_cross_split(spec, d.cases, t.cases, cfg.seed);
+  } else {
+    const data::ObservationOptions o;
+    split = make_split(spec, d.cases, cfg.seed, o.pressure_window_samples * o.pressure_period_s);
+  }
+  auto estimator = builtin_registry().create(node, d.reader->header().rig, cfg.source,
+                                             "estimators[" + std::to_string(index) + "]");
+  if (prepare) prepare(*estimator);
+  std::filesystem::create_directories(req.out_dir);
+  spdlog::info("train {} on the {} training split of {}: {} observations, checkpoints in {}", estimator->name(),
+               spec.result_name(), ds, split.train_count(), req.out_dir);
+  if (progress.begin) progress.begin("preprocess " + estimator->name(), split.train_count());
+  fit_one(*estimator, d, split, progress);
+  if (progress.end) progress.end();
+  TrainRunResult r{estimator->name(), spec.result_name(), (std::filesystem::path(req.out_dir) / "checkpoint.pt").string(),
+                   split.train_count()};
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace trifuse::eval

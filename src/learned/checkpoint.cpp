@@ -1,0 +1,150 @@
+#include "learned/checkpoint.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+#include <torch/serialize.h>
+#include <yaml-cpp/yaml.h>
+
+#include "trifuse/core/atomic_file.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
+
+namespace trifuse::learned {
+
+namespace {
+
+void put(torch::serialize::OutputArchive& a, const std::string& key, const std::string& v) { a.write("meta/" + key, c10::IValue(v)); }
+void put(torch::serialize::OutputArchive& a, const std::string& key, std::int64_t v) { a.write("meta/" + key, c10::IValue(v)); }
+void put(torch::serialize::OutputArchive& a, const std::string& key, double v) { a.write("meta/" + key, c10::IValue(v)); }
+
+c10::IValue get(torch::serialize::InputArchive& a, const std::string& key, const std::string& path) {
+  c10::IValue v;
+  if (!a.try_read("meta/" + key, v)) throw ModelError(path + ": not a trifuse checkpoint (no meta/" + key + ")");
+  return v;
+}
+
+// The first key (dotted path) whose value differs between two YAML trees, or "".
+std::string first_difference(const YAML::Node& a, const YAML::Node& b, const std::string& prefix) {
+  if (a.IsMap() && b.IsMap()) {
+    for (const auto& kv : a) {
+      const std::string k = kv.first.as<std::string>();
+      const std::string d = first_difference(kv.second, b[k], prefix.empty() ? k : prefix + "." + k);
+      if (!d.empty()) return d;
+    }
+    for (const auto& kv : b)
+      if (!a[kv.first.as<std::string>()]) return prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    return "";
+  }
+  if (a.IsSequence() && b.IsSequence()) {
+    if (a.size() != b.size()) return prefix + " (length " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + ")";
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string d = first_difference(a[i], b[i], prefix + "[" + std::to_string(i) + "]");
+      if (!d.empty()) return d;
+    }
+    return "";
+  }
+  if (!a.IsDefined() || !b.IsDefined() || a.Type() != b.Type()) return prefix.empty() ? "(root)" : prefix;
+  if (a.IsScalar() && a.Scalar() != b.Scalar()) return prefix + " (" + a.Scalar() + " vs " + b.Scalar() + ")";
+  return "";
+}
+
+}  // namespace
+
+std::string network_yaml(const NetworkConfig& cfg) { return config::dump(config::to_yaml(cfg)); }
+
+void save_checkpoint(const std::string& path, const CheckpointMeta& m, TrimodalNet& net, TrimodalNet* best,
+                     const torch::optim::Optimizer* optimizer) {
+  torch::serialize::OutputArchive a;
+  put(a, "format", std::string(kCheckpointFormat));
+  put(a, "network_yaml", m.network_yaml);
+  put(a, "train_yaml", m.train_yaml);
+  put(a, "data_key", m.data_key);
+  put(a, "epochs_done", std::int64_t{m.epochs_done});
+  put(a, "best_epoch", std::int64_t{m.best_epoch});
+  put(a, "best_val_loss", m.best_val_loss);
+  put(a, "finished", std::int64_t{m.finished ? 1 : 0});
+  put(a, "history_json", m.history_json);
+  put(a, "calibration_yaml", m.calibration_yaml);
+  torch::serialize::OutputArchive model;
+  net->save(model);
+  a.write("model", model);
+  if (best) {
+    torch::serialize::OutputArchive b;
+    (*best)->save(b);
+    a.write("best_model", b);
+  }
+  if (optimizer) {
+    torch::serialize::OutputArchive o;
+    optimizer->save(o);
+    a.write("optimizer", o);
+  }
+  const std::filesystem::path target(path);
+  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
+  const std::string tmp = temporary_path_for(path);
+  try {
+    a.save_to(tmp);
+  } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
+    throw DataError(path + ": cannot write the checkpoint: " + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, target, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw DataError(path + ": cannot write the checkpoint: " + ec.message());
+  }
+}
+
+CheckpointMeta read_checkpoint_meta(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw ModelError(path + ": no such checkpoint file");
+  torch::serialize::InputArchive a;
+  try {
+    a.load_from(path);
+  } catch (const std::exception& e) {
+    throw ModelError(path + ": not a readable checkpoint (truncated or another format): " + std::string(e.what()).substr(0, 200));
+  }
+  if (get(a, "format", path).toStringRef() != kCheckpointFormat)
+    throw ModelError(path + ": checkpoint format " + get(a, "format", path).toStringRef() + ", expected " + kCheckpointFormat);
+  CheckpointMeta m;
+  m.network_yaml = get(a, "network_yaml", path).toStringRef();
+  m.train_yaml = get(a, "train_yaml", path).toStringRef();
+  m.data_key = get(a, "data_key", path).toStringRef();
+  m.epochs_done = static_cast<int>(get(a, "epochs_done", path).toInt());
+  m.best_epoch = static_cast<int>(get(a, "best_epoch", path).toInt());
+  m.best_val_loss = get(a, "best_val_loss", path).toDouble();
+  m.finished = get(a, "finished", path).toInt() != 0;
+  m.history_json = get(a, "history_json", path).toStringRef();
+  m.calibration_yaml = get(a, "calibration_yaml", path).toStringRef();
+  return m;
+}
+
+void load_checkpoint(const std::string& path, TrimodalNet& net, TrimodalNet* best, torch::optim::Optimizer* optimizer) {
+  try {
+    torch::serialize::InputArchive a;
+    a.load_from(path);
+    torch::serialize::InputArchive model;
+    a.read("model", model);
+    net->load(model);
+    torch::serialize::InputArchive sub;
+    if (best && a.try_read("best_model", sub)) (*best)->load(sub);
+    torch::serialize::InputArchive o;
+    if (optimizer && a.try_read("optimizer", o)) optimizer->load(o);
+  } catch (const trifuse::Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ModelError(path + ": the weights do not load: " + std::string(e.what()).substr(0, 300));
+  }
+}
+
+void check_architecture(const CheckpointMeta& meta, const std::string& checkpoint_path, const NetworkConfig& cfg,
+                        const std::string& config_source) {
+  const YAML::Node stored = YAML::Load(meta.network_yaml);
+  const YAML::Node given = YAML::Load(network_yaml(cfg));
+  const std::string diff = first_difference(stored, given, "");
+  if (!diff.empty())
+    throw ModelError("the architecture of checkpoint " + checkpoint_path + " is not the one of " + config_source +
+                     ": they differ at " + diff + " (checkpoint vs config)");
+}
+
+}  // namespace trifuse::learned

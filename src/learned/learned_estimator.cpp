@@ -1,0 +1,236 @@
+#include "trifuse/learned/learned_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <set>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include "learned/checkpoint.hpp"
+#include "learned/trainer.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
+#include "trifuse/learned/range_sampler.hpp"
+#include "trifuse/learned/sample_cache.hpp"
+#include "trifuse/learned/sample_preprocessor.hpp"
+
+namespace trifuse::learned {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string resolve(const std::string& p, const std::string& source) {
+  if (p.empty() || fs::path(p).is_absolute() || source.empty()) return p;
+  return (fs::path(source).parent_path() / p).lexically_normal().string();
+}
+
+std::string hex_key(const std::string& text) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(case_key(text)));
+  return hex;
+}
+
+int workers_or_all(int n) { return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+// Splits the cache into training and validation indices (TrainOptions::validation).
+void split_validation(const SampleCache& cache, const TrainOptions& o, std::vector<std::size_t>& train,
+                      std::vector<std::size_t>& val) {
+  train.clear();
+  val.clear();
+  if (o.validation == ValidationSplit::kNone) {
+    for (std::size_t i = 0; i < cache.size(); ++i) train.push_back(i);
+    return;
+  }
+  if (o.validation == ValidationSplit::kFrames) {
+    std::vector<std::size_t> rank(cache.case_ids().size(), 0);
+    for (std::size_t i = 0; i < cache.size(); ++i)
+      (++rank[cache.case_of(i)] % static_cast<std::size_t>(o.validation_every) == 0 ? val : train).push_back(i);
+    return;
+  }
+  // Locations: a location is a true position to the centimetre (all actions at one place).
+  const auto location = [&](std::size_t i) {
+    return std::make_pair(std::lround(cache.target(i)[0] * 200.0), std::lround(cache.target(i)[1] * 400.0));
+  };
+  std::set<std::pair<long, long>> places;
+  for (std::size_t i = 0; i < cache.size(); ++i) places.insert(location(i));
+  std::vector<std::pair<long, long>> order(places.begin(), places.end());
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(o.seed));
+  const auto held = static_cast<std::size_t>(std::max(1.0, std::round(o.validation_fraction * order.size())));
+  const std::set<std::pair<long, long>> out(order.begin(), order.begin() + std::min(held, order.size()));
+  for (std::size_t i = 0; i < cache.size(); ++i) (out.count(location(i)) ? val : train).push_back(i);
+}
+
+}  // namespace
+
+std::vector<Problem> LearnedEstimatorOptions::validate() const {
+  Problems p;
+  p.nested("train", train.validate());
+  for (double y : covariance_band_upper_y_m) p.require(std::isfinite(y) && y > 0, "covariance_band_upper_y_m", "edges must be > 0");
+  p.require(std::isfinite(covariance_floor_m) && covariance_floor_m > 0, "covariance_floor_m", "must be > 0");
+  p.require(preprocess_workers >= 0, "preprocess_workers", "must be >= 0");
+  p.require(!resume || !checkpoint_dir.empty(), "resume", "needs checkpoint_dir");
+  return p.take();
+}
+
+struct LearnedEstimator::Impl {
+  LearnedEstimatorOptions options;
+  std::string model_source;  ///< the model config file, for messages
+  NetworkConfig cfg;
+  SensorRig rig;
+  std::shared_ptr<const SamplePreprocessor> pre;
+  TrimodalNet net{nullptr};
+  ResidualCalibration calibration;
+  std::string history_json = "[]";
+
+  void load(const std::string& path) {
+    const CheckpointMeta meta = read_checkpoint_meta(path);
+    check_architecture(meta, path, cfg, model_source);
+    if (!meta.finished || meta.calibration_yaml.empty())
+      throw ModelError(path + ": the checkpoint's training did not finish (epoch " + std::to_string(meta.epochs_done) +
+                       "); resume it with `trifuse train ... --resume`");
+    TrimodalNet n(cfg);
+    load_checkpoint(path, n, nullptr, nullptr);
+    n->eval();
+    calibration = ResidualCalibration::from_yaml(meta.calibration_yaml, path);
+    history_json = meta.history_json;
+    net = n;
+  }
+};
+
+LearnedEstimator::LearnedEstimator(std::string name, LearnedEstimatorOptions options, const SensorRig& rig,
+                                   const std::string& source)
+    : name_(std::move(name)), impl_(std::make_shared<Impl>()) {
+  Impl& m = *impl_;
+  if (options.model.empty()) {
+    m.model_source = "the built-in model (NETWORK.md)";
+    config::load_with_overrides(m.cfg, YAML::Node(YAML::NodeType::Map), source + ": " + name_ + ".model_set",
+                                options.model_set);
+  } else {
+    m.model_source = resolve(options.model, source);
+    m.cfg = NetworkConfig::load(m.model_source, options.model_set);
+  }
+  m.rig = rig;
+  m.pre = std::make_shared<const SamplePreprocessor>(m.cfg, rig);
+  if (!options.checkpoint.empty()) {
+    options.checkpoint = resolve(options.checkpoint, source);
+    m.load(options.checkpoint);
+  }
+  m.options = std::move(options);
+}
+
+LearnedEstimator::~LearnedEstimator() = default;
+LearnedEstimator::LearnedEstimator(const LearnedEstimator&) = default;
+
+Modalities LearnedEstimator::required() const {
+  const NetworkConfig& c = impl_->cfg;
+  Modalities m;
+  if (c.uses_image()) m |= Modality::kCamera;
+  if (c.uses_acoustic()) m |= Modality::kAcoustic;
+  if (c.uses_pressure()) m |= Modality::kPressure;
+  return m;
+}
+
+PressureWindowShape LearnedEstimator::pressure_window() const { return impl_->pre->pressure_window().request(); }
+const NetworkConfig& LearnedEstimator::network_config() const { return impl_->cfg; }
+bool LearnedEstimator::trained() const { return static_cast<bool>(impl_->net); }
+const ResidualCalibration& LearnedEstimator::calibration() const { return impl_->calibration; }
+std::string LearnedEstimator::history_json() const { return impl_->history_json; }
+void LearnedEstimator::set_progress(TrainProgress progress) { progress_ = std::move(progress); }
+std::unique_ptr<Estimator> LearnedEstimator::clone() const { return std::make_unique<LearnedEstimator>(*this); }
+
+void LearnedEstimator::fit(const LabelledSource& source) {
+  if (!impl_->options.checkpoint.empty()) return;  // a given checkpoint is used as it is
+  auto m = std::make_shared<Impl>(*impl_);        // clones keep the model they shared
+  const LearnedEstimatorOptions& o = m->options;
+  const std::string content = source.content_key();
+  const std::string data_key = content.empty() ? "" : hex_key(content + "\n" + m->pre->preprocessing_id());
+  const std::string fit_key =
+      data_key.empty() ? "" : hex_key(data_key + network_yaml(m->cfg) + recipe_yaml(o.train) + config::dump(config::to_yaml(o)));
+  std::string ckpt;
+  bool resume = o.resume;
+  if (!o.checkpoint_dir.empty()) {
+    ckpt = (fs::path(o.checkpoint_dir) / "checkpoint.pt").string();
+  } else if (!o.fit_cache_dir.empty() && !fit_key.empty()) {
+    ckpt = (fs::path(o.fit_cache_dir) / ("fit-" + fit_key + ".pt")).string();
+    resume = true;
+  }
+  if (resume && !ckpt.empty() && fs::exists(ckpt) && read_checkpoint_meta(ckpt).finished) {
+    spdlog::info("{}: using the trained checkpoint {}", name_, ckpt);
+    m->load(ckpt);
+    impl_ = m;
+    return;
+  }
+  const int workers = workers_or_all(o.preprocess_workers);
+  const SampleCache cache = o.fit_cache_dir.empty() || data_key.empty()
+                                ? SampleCache::build(source, *m->pre, workers)
+                                : SampleCache::open_or_build(o.fit_cache_dir, content, source, *m->pre, workers);
+  std::vector<std::size_t> train, val;
+  split_validation(cache, o.train, train, val);
+  spdlog::info("{}: training on {} samples, validating on {} ({} epochs)", name_, train.size(), val.size(), o.train.epochs);
+  Trainer trainer(m->cfg, o.train, *m->pre);
+  CheckpointMeta meta;
+  TrimodalNet net = trainer.run(cache, train, val, ckpt, resume, data_key, progress_, meta);
+  const std::vector<std::size_t>& held = val.empty() ? train : val;
+  const auto pred = predict_samples(net, cache, held, static_cast<std::size_t>(o.train.batch_size));
+  std::vector<Residual> residuals;
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    const float* t = cache.target(held[k]);
+    residuals.push_back({{2.0 * pred[k][0], 4.0 * pred[k][1]}, {2.0 * t[0], 4.0 * t[1]}, pred[k][2], t[2]});
+  }
+  m->calibration = ResidualCalibration::fit(residuals, o.covariance_band_upper_y_m, 20, o.covariance_floor_m);
+  meta.calibration_yaml = m->calibration.to_yaml();
+  meta.finished = true;
+  if (!ckpt.empty()) save_checkpoint(ckpt, meta, net, nullptr, nullptr);
+  m->history_json = meta.history_json;
+  m->net = net;
+  impl_ = m;
+}
+
+Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
+  Impl& m = *impl_;  // the network is only read (eval mode, inference guard)
+  if (!m.net) return Estimate::invalid("not trained: fit() it or give a checkpoint");
+  PreprocessedSample s;
+  try {
+    s = m.pre->preprocess(obs);
+  } catch (const ModelError& e) {
+    return Estimate::invalid(e.what());
+  }
+  const SampleLayout& l = m.pre->layout();
+  BatchBuffers b;
+  b.size = 1;
+  b.image.resize(image_floats(l));
+  if (l.rgb_bytes) decode_image(l, s.rgb.data(), l.heatmap_bytes ? s.heatmap.data() : nullptr, b.image.data());
+  b.pressure = s.pressure;
+  b.ranges = s.ranges;
+  torch::InferenceMode guard;
+  const torch::Tensor y = m.net->forward(to_network_batch(b, m.cfg, l)).contiguous();
+  const float* p = y.data_ptr<float>();
+  Estimate e;
+  e.position_world_m = {2.0 * p[0], 4.0 * p[1]};
+  if (!e.position_world_m.allFinite()) return Estimate::invalid("the network gave a non-finite output");
+  e.valid = true;
+  e.covariance_m2 = m.calibration.covariance_at(e.position_world_m.y());
+  e.d = std::clamp(static_cast<double>(p[2]), 0.0, 1.0);
+  e.direction_prob = m.calibration.direction_prob(e.d);
+  return e;
+}
+
+void register_learned_estimator(EstimatorRegistry& registry) {
+  registry.add("learned_net",
+               "the paper's tri-modal network (or an ablation variant, by model config) in LibTorch: trained in fit() "
+               "or loaded from a checkpoint; covariance from held-out residuals",
+               [](const EstimatorSpec& spec) -> std::unique_ptr<Estimator> {
+                 if (spec.rig == nullptr) throw ConfigError({spec.path + ": learned_net needs the sensor rig"});
+                 auto o = config::load<LearnedEstimatorOptions>(spec.options, spec.source, spec.path);
+                 return std::make_unique<LearnedEstimator>(spec.name, std::move(o), *spec.rig, spec.source);
+               });
+}
+
+}  // namespace trifuse::learned

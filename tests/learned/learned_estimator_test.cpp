@@ -1,0 +1,105 @@
+// LearnedEstimator: fit() trains and calibrates, estimates are honest, broken input is an invalid
+// estimate with a reason, and a fit cache makes a second fit load instead of train.
+#include "trifuse/learned/learned_estimator.hpp"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "learned_fixtures.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
+
+namespace trifuse::learned {
+namespace {
+
+namespace fs = std::filesystem;
+
+class KeyedSource : public testing::VectorSource {
+ public:
+  std::string content_key() const override { return "synthetic 3x8"; }
+};
+
+LearnedEstimatorOptions tiny_options() {
+  LearnedEstimatorOptions o;
+  o.model_set = {"input.size_px=32", "acoustic_features=heatmap_and_ranges"};
+  o.train.epochs = 2;
+  o.train.batch_size = 8;
+  o.train.threads = 1;
+  o.train.validation_every = 4;
+  o.preprocess_workers = 1;
+  return o;
+}
+
+TEST(LearnedEstimator, FitTrainsAndEveryEstimateIsHonest) {
+  LearnedEstimator e("net", tiny_options(), SensorRig::paper_default(), "");
+  EXPECT_FALSE(e.trained());
+  EXPECT_FALSE(e.estimate(testing::observation(0, 0)).valid);
+  const testing::VectorSource src = testing::source(3, 8);
+  e.fit(src);
+  ASSERT_TRUE(e.trained());
+  EXPECT_EQ(e.required(), Modalities::all());
+  for (int c = 0; c < 3; ++c) {
+    const Estimate est = e.estimate(testing::observation(1, c));
+    ASSERT_TRUE(est.valid) << est.invalid_reason;
+    EXPECT_TRUE(est.covariance_m2.allFinite());
+    EXPECT_GT(est.covariance_m2.determinant(), 0.0);
+    EXPECT_NEAR(est.direction_prob[0] + est.direction_prob[1] + est.direction_prob[2], 1.0, 1e-9);
+  }
+  const auto copy = e.clone();
+  const Observation o = testing::observation(2, 1);
+  EXPECT_TRUE(copy->estimate(o).position_world_m.isApprox(e.estimate(o).position_world_m, 0.0));
+}
+
+TEST(LearnedEstimator, AWindowOfAnotherShapeIsAnInvalidEstimateNamingBoth) {
+  LearnedEstimator e("net", tiny_options(), SensorRig::paper_default(), "");
+  e.fit(testing::source(3, 8));
+  Observation o = testing::observation(0, 0);
+  o.pressure->p_rel_pa = Eigen::MatrixXd::Zero(9, 20);
+  const Estimate est = e.estimate(o);
+  EXPECT_FALSE(est.valid);
+  EXPECT_NE(est.invalid_reason.find("64"), std::string::npos) << est.invalid_reason;
+  EXPECT_EQ(est.invalid_reason.rfind("estimator failed", 0), std::string::npos) << est.invalid_reason;
+  EXPECT_EQ(e.pressure_window(), (PressureWindowShape{64, 0.5}));
+}
+
+TEST(LearnedEstimator, ASecondFitOnTheSameDataLoadsTheCachedCheckpoint) {
+  const fs::path dir = fs::temp_directory_path() / ("trifuse_fitcache_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  LearnedEstimatorOptions o = tiny_options();
+  o.fit_cache_dir = dir.string();
+  KeyedSource src;
+  src.items = testing::source(3, 8).items;
+  LearnedEstimator a("a", o, SensorRig::paper_default(), "");
+  a.fit(src);
+  const int passes_after_first = src.passes;
+  LearnedEstimator b("b", o, SensorRig::paper_default(), "");
+  b.fit(src);
+  EXPECT_EQ(src.passes, passes_after_first) << "the second fit read the data again instead of loading";
+  const Observation obs = testing::observation(3, 2);
+  EXPECT_TRUE(a.estimate(obs).position_world_m.isApprox(b.estimate(obs).position_world_m, 1e-12));
+  EXPECT_EQ(a.history_json(), b.history_json());
+  o.train.epochs = 3;  // another recipe: another key, a new training (on the cached samples)
+  LearnedEstimator c("c", o, SensorRig::paper_default(), "");
+  c.fit(src);
+  EXPECT_EQ(nlohmann::json::parse(c.history_json()).size(), 3u);
+  EXPECT_EQ(nlohmann::json::parse(b.history_json()).size(), 2u);
+  EXPECT_EQ(src.passes, passes_after_first) << "the preprocessed samples are cached too";
+  fs::remove_all(dir);
+}
+
+TEST(LearnedEstimator, BadOptionsAreListedTogether) {
+  YAML::Node n = YAML::Load("{train: {epochs: 0, batch_size: 0}, covariance_floor_m: -1}");
+  try {
+    config::load<LearnedEstimatorOptions>(n, "exp.yaml", "estimators[0]");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    for (const char* key : {"train.epochs", "train.batch_size", "covariance_floor_m"})
+      EXPECT_NE(m.find(key), std::string::npos) << key << " missing in: " << m;
+  }
+}
+
+}  // namespace
+}  // namespace trifuse::learned
