@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "trifuse/core/build_info.hpp"
+#include "trifuse/eval/seed_spread.hpp"
 
 namespace trifuse::eval {
 
@@ -176,6 +177,7 @@ std::string report_markdown(const ExperimentConfig& cfg, const BenchResult& r, c
   comparison(s, r);
   statistical_results(s, r);
   direction_tables(s, r);
+  s << seed_spread_markdown(r, cfg.report);
   if (!figures.empty()) {
     s << "## Figures\n\n";
     for (const auto& fig : figures) s << "![" << fig << "](figures/" << fig << ")\n\n";

@@ -86,6 +86,21 @@ struct EvalOptions {
   }
 };
 
+/// What report.md adds for experiments with several seeds of the same estimator.
+struct ReportOptions {
+  /// Chains of estimator names (seed suffix `_sN` dropped) expected in order of position RMSE,
+  /// best first, e.g. [[trimodal_net, optical_acoustic_net, optical_net]]; report.md judges each
+  /// step against the spread over seeds.
+  std::vector<std::vector<std::string>> orderings;
+  std::string ordering_condition = "near";  ///< the condition whose RMSE the orderings compare
+
+  template <class V>
+  void fields(V& v) {
+    v("orderings", orderings, "chains of estimator names expected best-first in position RMSE");
+    v("ordering_condition", ordering_condition, "condition whose position RMSE the orderings compare");
+  }
+};
+
 /// A whole experiment.
 struct ExperimentConfig {
   std::string name = "experiment";
@@ -99,6 +114,7 @@ struct ExperimentConfig {
   std::vector<std::string> conditions = {"all", "near", "far", "rows"};
   YAML::Node estimators = YAML::Node(YAML::NodeType::Sequence);  ///< [{type: T, name: N, ...options}]
   EvalOptions eval;
+  ReportOptions report;
 
   /// The file the config was read from and the overrides applied (for paths and messages).
   std::string source;
@@ -121,6 +137,7 @@ struct ExperimentConfig {
     v("conditions", conditions, "slices of the test set to report");
     v("estimators", estimators, "estimators to build through the registry: [{type, name, ...options}]");
     v("eval", eval, "what eval computes from the truth");
+    v("report", report, "seed spreads and expected orderings in report.md");
   }
 };
 

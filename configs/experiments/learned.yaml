@@ -1,0 +1,59 @@
+# The paper's ablation on the quick profile (issue 7): the tri-modal network and its five
+# variants, each trained in fit() on the training split with the CPU recipe below, under the
+# paper's random split and unseen locations. Trained checkpoints are cached by content key in
+# out/cache/fits, so a rerun (or a fusion pipeline naming the same network) loads instead of
+# training. `trifuse bench configs/experiments/learned.yaml --print-config` shows every key.
+#
+# The recipe: AdamW with a one-cycle schedule (the paper's SGD/step recipe is TrainOptions'
+# default, used by paper_recipe.yaml); 112 px; frames held out for validation and calibration.
+name: learned
+seed: 1
+datasets:
+  quick:
+    simulate: ../sim/quick.yaml
+protocols:
+  - type: paper
+    split: random
+  - type: unseen_locations
+conditions: [all, near, far, rows, wake, no_wake]
+estimators:
+  - type: learned_net
+    name: trimodal_net
+    model: ../models/trimodal.yaml
+    fit_cache_dir: out/cache/fits
+    train: &cpu_recipe
+      epochs: 8
+      batch_size: 64
+      optimizer: adamw
+      learning_rate: 0.002
+      weight_decay: 0.01
+      schedule: one_cycle
+      one_cycle_warmup: 0.25
+      validation: frames
+      validation_every: 10
+      seed: 1
+  - type: learned_net
+    name: optical_net
+    model: ../models/optical.yaml
+    fit_cache_dir: out/cache/fits
+    train: *cpu_recipe
+  - type: learned_net
+    name: optical_acoustic_net
+    model: ../models/optical_acoustic.yaml
+    fit_cache_dir: out/cache/fits
+    train: *cpu_recipe
+  - type: learned_net
+    name: pressure_net
+    model: ../models/pressure.yaml
+    fit_cache_dir: out/cache/fits
+    train: *cpu_recipe
+  - type: learned_net
+    name: baseline1_net
+    model: ../models/baseline1.yaml
+    fit_cache_dir: out/cache/fits
+    train: *cpu_recipe
+  - type: learned_net
+    name: baseline2_net
+    model: ../models/baseline2.yaml
+    fit_cache_dir: out/cache/fits
+    train: *cpu_recipe
