@@ -15,6 +15,7 @@
 #include "trifuse/core/sensor_rig.hpp"
 #include "trifuse/eval/builtin_estimators.hpp"
 #if TRIFUSE_HAS_LEARNED
+#include "trifuse/learned/learned_estimator.hpp"
 #include "trifuse/learned/network_config.hpp"
 #include "trifuse/learned/network_summary.hpp"
 #endif
@@ -26,6 +27,7 @@ namespace {
 struct InfoArgs {
   bool rig = false;
   std::string model;
+  std::string checkpoint;
   int input_px = 0;
   bool json = false;
   bool time = false;
@@ -127,6 +129,8 @@ void add_info_command(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--input", args->input_px, "Square input image side [px] (default: the config's input.size_px)")
       ->check(CLI::Range(32, 4096));
+  cmd->add_option("--checkpoint", args->checkpoint, "A trained checkpoint: print its architecture, recipe and history (JSON)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", args->json, "With --model: print JSON (params, macs, flops_ptflops_style, latency_ms_median)");
   cmd->add_flag("--time", args->time, "With --model: also measure the median batch-1 inference latency");
   cmd->add_option("--threads", args->threads, "With --time: LibTorch threads (default 1)")->check(CLI::Range(1, 256));
@@ -137,6 +141,16 @@ void add_info_command(CLI::App& app, int& exit_code) {
       std::cout << "# trifuse sensor rig (the paper's head)\n"
                 << config::dump(SensorRig::paper_default().to_yaml()) << "\n";
       exit_code = kOk;
+      return;
+    }
+    if (!args->checkpoint.empty()) {
+#if TRIFUSE_HAS_LEARNED
+      std::cout << learned::checkpoint_summary_json(args->checkpoint) << "\n";
+      exit_code = kOk;
+#else
+      spdlog::error("info --checkpoint: this build has no learned layer (configure with -DTRIFUSE_WITH_TORCH=ON)");
+      exit_code = kNotAvailable;
+#endif
       return;
     }
     if (!args->model.empty()) {

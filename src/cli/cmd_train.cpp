@@ -30,13 +30,6 @@ struct TrainArgs {
 #if TRIFUSE_HAS_LEARNED
 extern "C" void on_sigint(int) { learned::training_stop_flag().store(true); }
 
-std::string describe(const learned::EpochRecord& r) {
-  return fmt::format("epoch {}: loss {:.5f}, val loss {:.5f}, val RMSE x {:.3f} m y {:.3f} m, direction {:.3f}, "
-                     "{:.0f} samples/s, {:.1f} s",
-                     r.epoch, r.train_loss, r.val_loss, r.val_rmse_x_m, r.val_rmse_y_m, r.val_direction_accuracy,
-                     r.samples_per_s, r.seconds);
-}
-
 int train(const TrainArgs& a) {
   const eval::ExperimentConfig cfg = eval::ExperimentConfig::load(a.config, a.overrides);
   std::shared_ptr<std::unique_ptr<ProgressBar>> bar = std::make_shared<std::unique_ptr<ProgressBar>>();
@@ -50,10 +43,7 @@ int train(const TrainArgs& a) {
     *bar = std::make_unique<ProgressBar>("epoch " + std::to_string(epoch) + "/" + std::to_string(total), samples);
   };
   epochs.tick = [bar](std::size_t n, double, double) { if (*bar) (*bar)->tick(n); };
-  epochs.end_epoch = [bar](const learned::EpochRecord& r) {
-    bar->reset();
-    spdlog::info("{}", describe(r));
-  };
+  epochs.end_epoch = [bar](const learned::EpochRecord&) { bar->reset(); };  // the trainer logs the epoch
   eval::TrainRequest req{a.estimator, a.protocol, a.out, a.resume, a.threads};
   std::signal(SIGINT, on_sigint);
   try {

@@ -4,24 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "trifuse/core/sensor_health.hpp"
+
 namespace trifuse::geometry::wake {
 
 std::string broken_port(const Eigen::MatrixXd& p, const WakeFitOptions& o) {
-  for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    const double peak = p.row(i).cwiseAbs().maxCoeff();
-    if (peak > o.max_plausible_pa)
-      return "pressure port " + std::to_string(i) + " reads " + std::to_string(static_cast<long>(peak)) +
-             " Pa: saturated or broken";
-    if (o.stuck_run_samples >= 2 && p.cols() >= o.stuck_run_samples) {
-      const double last = p(i, p.cols() - 1);
-      bool stuck = true;
-      for (Eigen::Index c = p.cols() - o.stuck_run_samples; c < p.cols() && stuck; ++c) stuck = p(i, c) == last;
-      if (stuck)
-        return "pressure port " + std::to_string(i) + " is stuck (its last " + std::to_string(o.stuck_run_samples) +
-               " samples are identical)";
-    }
-  }
-  return {};
+  return pressure_port_fault(p, o.max_plausible_pa, o.stuck_run_samples);
 }
 
 std::string window_features(const PressureWindow& window, std::size_t port_count, const WakeFitOptions& o,

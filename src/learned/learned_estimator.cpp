@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
@@ -16,6 +17,7 @@
 #include "learned/trainer.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/sensor_health.hpp"
 #include "trifuse/learned/range_sampler.hpp"
 #include "trifuse/learned/sample_cache.hpp"
 #include "trifuse/learned/sample_preprocessor.hpp"
@@ -76,6 +78,11 @@ std::vector<Problem> LearnedEstimatorOptions::validate() const {
   p.require(std::isfinite(covariance_floor_m) && covariance_floor_m > 0, "covariance_floor_m", "must be > 0");
   p.require(preprocess_workers >= 0, "preprocess_workers", "must be >= 0");
   p.require(!resume || !checkpoint_dir.empty(), "resume", "needs checkpoint_dir");
+  p.require(std::isfinite(sensor_checks.black_level) && sensor_checks.black_level >= 0, "sensor_checks.black_level",
+            "must be >= 0");
+  p.require(sensor_checks.max_plausible_pa > 0, "sensor_checks.max_plausible_pa", "must be > 0");
+  p.require(sensor_checks.stuck_run_samples == 0 || sensor_checks.stuck_run_samples >= 2,
+            "sensor_checks.stuck_run_samples", "must be 0 (off) or >= 2");
   return p.take();
 }
 
@@ -193,9 +200,34 @@ void LearnedEstimator::fit(const LabelledSource& source) {
   impl_ = m;
 }
 
+void LearnedEstimator::reset() { previous_image_.release(); }
+
+std::string LearnedEstimator::sensor_fault(const Observation& obs) {
+  const SensorCheckOptions& c = impl_->options.sensor_checks;
+  const NetworkConfig& cfg = impl_->cfg;
+  if (cfg.uses_pressure() && obs.pressure) {
+    std::string why = pressure_port_fault(obs.pressure->p_rel_pa, c.max_plausible_pa, c.stuck_run_samples);
+    if (!why.empty()) return why;
+  }
+  if (cfg.uses_image() && obs.stereo) {
+    const cv::Mat& image = cfg.oafm.eye == Eye::kLeft ? obs.stereo->left : obs.stereo->right;
+    if (c.black_level > 0) {
+      std::string why = black_image_fault(image, c.black_level);
+      if (!why.empty()) return why;
+    }
+    if (c.frozen_camera) {
+      std::string why = frozen_image_fault(image, previous_image_);
+      previous_image_ = image.clone();  // a clone: clones of this estimator never share the buffer
+      if (!why.empty()) return why;
+    }
+  }
+  return {};
+}
+
 Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   Impl& m = *impl_;  // the network is only read (eval mode, inference guard)
   if (!m.net) return Estimate::invalid("not trained: fit() it or give a checkpoint");
+  if (std::string why = sensor_fault(obs); !why.empty()) return Estimate::invalid(why);
   PreprocessedSample s;
   try {
     s = m.pre->preprocess(obs);
@@ -220,6 +252,16 @@ Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   e.d = std::clamp(static_cast<double>(p[2]), 0.0, 1.0);
   e.direction_prob = m.calibration.direction_prob(e.d);
   return e;
+}
+
+std::string checkpoint_summary_json(const std::string& path) {
+  const CheckpointMeta m = read_checkpoint_meta(path);
+  nlohmann::json j = {{"checkpoint", path},          {"format", kCheckpointFormat},  {"epochs_done", m.epochs_done},
+                      {"finished", m.finished},      {"best_epoch", m.best_epoch},   {"data_key", m.data_key},
+                      {"network_yaml", m.network_yaml}, {"train_yaml", m.train_yaml},
+                      {"calibration_yaml", m.calibration_yaml},
+                      {"history", nlohmann::json::parse(m.history_json.empty() ? "[]" : m.history_json)}};
+  return j.dump(2);
 }
 
 void register_learned_estimator(EstimatorRegistry& registry) {

@@ -1,5 +1,7 @@
 #include "trifuse/learned/network_summary.hpp"
 
+#include <torch/optim.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -65,6 +67,33 @@ void LatencyProbe::run_once() {
   c10::InferenceMode guard;
   const torch::Tensor y = impl_->net->forward(impl_->batch);
   (void)y.data_ptr<float>();
+}
+
+struct TrainingStepProbe::Impl {
+  TrimodalNet net{nullptr};
+  NetworkBatch batch;
+  torch::Tensor target;
+  std::unique_ptr<torch::optim::SGD> optimizer;
+};
+
+TrainingStepProbe::TrainingStepProbe(const NetworkConfig& cfg, int batch, int threads)
+    : impl_(std::make_unique<Impl>()) {
+  if (threads > 0) at::set_num_threads(threads);
+  impl_->net = TrimodalNet(cfg);
+  impl_->net->train();
+  impl_->batch = random_batch(cfg, batch, 1);
+  impl_->target = torch::rand({batch, 3});
+  impl_->optimizer = std::make_unique<torch::optim::SGD>(impl_->net->parameters(),
+                                                         torch::optim::SGDOptions(0.01).momentum(0.9).weight_decay(1e-4));
+}
+
+TrainingStepProbe::~TrainingStepProbe() = default;
+
+void TrainingStepProbe::run_step() {
+  const torch::Tensor loss = torch::smooth_l1_loss(impl_->net->forward(impl_->batch), impl_->target);
+  impl_->optimizer->zero_grad();
+  loss.backward();
+  impl_->optimizer->step();
 }
 
 LatencyStats measure_latency(const NetworkConfig& cfg, int threads, int runs, int warmup) {

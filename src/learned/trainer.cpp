@@ -242,6 +242,10 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
     history.push_back(to_json(rec));
     meta.history_json = history.dump();
     if (!checkpoint_path.empty()) save_checkpoint(checkpoint_path, meta, net, stopping ? &best : nullptr, optimizer.get());
+    spdlog::info("epoch {}/{}: loss {:.5f}, val loss {:.5f}, val RMSE x {:.3f} m y {:.3f} m, direction {:.3f}, "
+                 "{:.0f} samples/s, {:.1f} s",
+                 rec.epoch, opt_.epochs, rec.train_loss, rec.val_loss, rec.val_rmse_x_m, rec.val_rmse_y_m,
+                 rec.val_direction_accuracy, rec.samples_per_s, rec.seconds);
     if (progress.end_epoch) progress.end_epoch(rec);
   }
   if (stopping && meta.best_epoch > 0) copy_weights(best, net);

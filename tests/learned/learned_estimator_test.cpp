@@ -103,3 +103,36 @@ TEST(LearnedEstimator, BadOptionsAreListedTogether) {
 
 }  // namespace
 }  // namespace trifuse::learned
+
+namespace trifuse::learned {
+namespace {
+
+TEST(LearnedEstimator, ABrokenSensorIsAnInvalidEstimateNamingIt) {
+  LearnedEstimator e("net", tiny_options(), SensorRig::paper_default(), "");
+  e.fit(testing::source(3, 8));
+  Observation black = testing::observation(4, 0);
+  black.stereo->left.setTo(cv::Scalar::all(0));
+  EXPECT_NE(e.estimate(black).invalid_reason.find("black"), std::string::npos);
+
+  e.reset();
+  const Observation o = testing::observation(5, 1);
+  EXPECT_TRUE(e.estimate(o).valid);
+  const Estimate again = e.estimate(o);
+  EXPECT_FALSE(again.valid);
+  EXPECT_NE(again.invalid_reason.find("frozen"), std::string::npos) << again.invalid_reason;
+  e.reset();
+  EXPECT_TRUE(e.estimate(o).valid) << "after a reset the previous frame is forgotten";
+
+  Observation stuck = testing::observation(6, 2);
+  stuck.pressure->p_rel_pa.row(4).tail(12).setConstant(17.0);
+  const Estimate s = e.estimate(stuck);
+  EXPECT_FALSE(s.valid);
+  EXPECT_NE(s.invalid_reason.find("port 4"), std::string::npos) << s.invalid_reason;
+
+  Observation dead_ranger = testing::observation(7, 2);
+  dead_ranger.ranges->range_m[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(e.estimate(dead_ranger).valid) << "a dead ranger leaves the heatmap to the other beams";
+}
+
+}  // namespace
+}  // namespace trifuse::learned

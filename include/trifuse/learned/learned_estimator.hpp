@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "trifuse/core/estimator.hpp"
 #include "trifuse/core/estimator_registry.hpp"
 #include "trifuse/core/sensor_rig.hpp"
@@ -19,6 +21,25 @@
 #include "trifuse/learned/train_progress.hpp"
 
 namespace trifuse::learned {
+
+/// The broken-sensor checks run before the network (trifuse/core/sensor_health.hpp): a network
+/// has no way to say its input is garbage, so a black or frozen camera or a saturated or stuck
+/// pressure port makes the estimate invalid, naming the sensor. A dead ranger is not a fault here:
+/// the heatmap is built from the beams that see the target (J < 4 is handled).
+struct SensorCheckOptions {
+  double black_level = 2.0;          ///< every channel's mean below this (8-bit): black (0: off)
+  bool frozen_camera = true;         ///< an image byte-identical to the previous frame: frozen
+  double max_plausible_pa = 5000.0;  ///< a port beyond this: saturated
+  int stuck_run_samples = 10;        ///< identical trailing samples: stuck (0: off)
+
+  template <class V>
+  void fields(V& v) {
+    v("black_level", black_level, "an image whose every channel mean is below this is black (0: off)");
+    v("frozen_camera", frozen_camera, "an image identical to the previous frame is frozen");
+    v("max_plausible_pa", max_plausible_pa, "a pressure port beyond this is saturated [Pa]");
+    v("stuck_run_samples", stuck_run_samples, "identical trailing samples that mark a port as stuck (0: off)");
+  }
+};
 
 struct LearnedEstimatorOptions {
   /// The architecture (configs/models/*.yaml), relative to the config file that names it; ""
@@ -39,6 +60,7 @@ struct LearnedEstimatorOptions {
   std::vector<double> covariance_band_upper_y_m = {1.3, 2.4};
   double covariance_floor_m = 0.005;  ///< added in quadrature to every band's sigma
   int preprocess_workers = 0;         ///< threads preprocessing the training set (0: every core)
+  SensorCheckOptions sensor_checks;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -53,6 +75,7 @@ struct LearnedEstimatorOptions {
     v("covariance_band_upper_y_m", covariance_band_upper_y_m, "upper edges of the covariance's y bands [m]");
     v("covariance_floor_m", covariance_floor_m, "added in quadrature to every band's sigma [m]");
     v("preprocess_workers", preprocess_workers, "threads preprocessing the training set (0: every core)");
+    v("sensor_checks", sensor_checks);
   }
 };
 
@@ -72,6 +95,8 @@ class LearnedEstimator : public Estimator {
   /// then calibrates the covariance on the validation part.
   void fit(const LabelledSource& train) override;
   std::unique_ptr<Estimator> clone() const override;
+  /// Forgets the previous frame (the frozen-camera check).
+  void reset() override;
 
   const NetworkConfig& network_config() const;
   /// Present once trained or loaded.
@@ -90,7 +115,16 @@ class LearnedEstimator : public Estimator {
   std::string name_;
   std::shared_ptr<Impl> impl_;  ///< the trained model is shared (read-only) by clones
   TrainProgress progress_;
+  cv::Mat previous_image_;      ///< the last frame seen, for the frozen-camera check
+
+  /// Why a sensor the network reads is broken, or "".
+  std::string sensor_fault(const Observation& obs);
 };
+
+/// A checkpoint's metadata as JSON: format, epochs done, finished, best epoch, the architecture
+/// and recipe (YAML text), the calibration and the per-epoch history. Throws ModelError naming
+/// the file when it is not a readable checkpoint.
+std::string checkpoint_summary_json(const std::string& path);
 
 /// Registers `learned_net`.
 void register_learned_estimator(EstimatorRegistry& registry);

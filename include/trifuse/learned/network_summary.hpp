@@ -49,6 +49,22 @@ class LatencyProbe {
   std::unique_ptr<Impl> impl_;
 };
 
+/// One training step (forward, smooth-L1 loss, backward, SGD step) on a random batch, repeated
+/// for the training-throughput benchmark.
+class TrainingStepProbe {
+ public:
+  /// `threads` > 0 sets LibTorch's intra-op thread count (process-wide).
+  TrainingStepProbe(const NetworkConfig& cfg, int batch, int threads);
+  ~TrainingStepProbe();
+  TrainingStepProbe(const TrainingStepProbe&) = delete;
+  TrainingStepProbe& operator=(const TrainingStepProbe&) = delete;
+  void run_step();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Median and spread of batch-1 inference times.
 struct LatencyStats {
   double median_ms = 0, min_ms = 0, max_ms = 0;
