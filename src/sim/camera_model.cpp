@@ -71,8 +71,6 @@ std::vector<Problem> CameraSimOptions::validate() const {
   p.require(snow_diameter_m > 0, "snow_diameter_m", "must be > 0 (got " + format_number(snow_diameter_m) + ")");
   p.require(snow_max_range_m > 0 && snow_max_range_m <= 10, "snow_max_range_m", "must be in (0, 10] m (got " + format_number(snow_max_range_m) + ")");
   p.require(in01(snow_albedo), "snow_albedo", "must be in [0, 1] (got " + format_number(snow_albedo) + ")");
-  p.require(vibration_amplitude_m >= 0 && vibration_amplitude_m < 0.05, "vibration_amplitude_m",
-            "must be in [0, 0.05) m (got " + format_number(vibration_amplitude_m) + ")");
   p.require(shift_limit_m >= 0, "shift_limit_m", "must be >= 0 (got " + format_number(shift_limit_m) + ")");
   p.require(read_noise_sigma >= 0 && read_noise_sigma < 0.5, "read_noise_sigma", "must be in [0, 0.5) (got " + format_number(read_noise_sigma) + ")");
   p.require(shot_noise_sigma_full_scale >= 0 && shot_noise_sigma_full_scale < 0.5, "shot_noise_sigma_full_scale",
@@ -522,8 +520,7 @@ struct StereoCameraModel::Impl {
   };
 
   std::vector<Particle> draw_particles(const Scene& scene, const Eigen::Isometry3d& T_world_head,
-                                       const std::array<ThrusterState, 2>& thrusters, const Eigen::Vector3d& vib,
-                                       Rng& rng) const {
+                                       const std::array<ThrusterState, 2>& thrusters, Rng& rng) const {
     std::vector<Particle> out;
     const PoolGeometry& pool = scene.pool();
     const auto in_water = [&](const Eigen::Vector3d& p) {
@@ -537,7 +534,7 @@ struct StereoCameraModel::Impl {
       const double share = std::abs(thrusters[i].thrust_n) / opt.jet_reference_thrust_n;
       const int n = static_cast<int>(std::lround(opt.jet_particles_full_thrust * std::min(2.0, share)));
       const Eigen::Vector3d axis = thrusters[i].thrust_n >= 0 ? Eigen::Vector3d(-f) : f;
-      const Eigen::Vector3d c0 = scene.propeller_center(i) + vib;
+      const Eigen::Vector3d c0 = scene.propeller_center(i);
       const Eigen::Vector3d e1 = axis.unitOrthogonal();
       const Eigen::Vector3d e2 = axis.cross(e1);
       for (int k = 0; k < n; ++k) {
@@ -587,8 +584,10 @@ struct StereoCameraModel::Impl {
     const std::size_t N = static_cast<std::size_t>(W) * H;
 
     // --- per-frame random draws, in a fixed order ---
-    const Eigen::Vector3d vib(opt.vibration_amplitude_m * rng.normal(), opt.vibration_amplitude_m * rng.normal(),
-                              opt.vibration_amplitude_m * rng.normal());
+    // Three normals are skipped: they drew the camera's own target vibration, which no other
+    // sensor saw (removed: the leader's vibration is LeaderMotion's, in scene.pose()). Skipping
+    // them keeps the noise seed, and so every simulated dataset's bytes, as they were.
+    for (int k = 0; k < 3; ++k) rng.normal();
     const std::uint64_t noise_seed = rng.next_u64();
 
     // --- caches ---
@@ -640,7 +639,7 @@ struct StereoCameraModel::Impl {
       tg_geom = g;
       rel.setZero();
     }
-    const Eigen::Vector3d delta = rel + vib;  // target displacement relative to the cached layer
+    const Eigen::Vector3d delta = rel;  // target displacement relative to the cached layer
 
     // --- per eye: background, target layer, depth ---
     std::array<cv::Mat, 2> img, depth, mask;
@@ -725,7 +724,7 @@ struct StereoCameraModel::Impl {
     }
 
     // --- particles (the same 3D points for both eyes) ---
-    const std::vector<Particle> particles = draw_particles(scene, T_world_head, thrusters, vib, rng);
+    const std::vector<Particle> particles = draw_particles(scene, T_world_head, thrusters, rng);
     const double dcam = cam_depth(pool);
     const double amb = opt.ambient_fraction;
     for (int k = 0; k < 2; ++k) {
@@ -860,7 +859,6 @@ struct StereoCameraModel::Impl {
     }
 
     if (truth) {
-      truth->vibration_offset_m = vib;
       truth->target_recast = recast;
       const std::vector<Eigen::Vector3d> samples = scene.surface_samples(100);
       const int ring = std::max(4, W / 40);

@@ -58,9 +58,6 @@ Eigen::VectorXd PressureArrayModel::sample(const Scene& scene, const Eigen::Isom
 
   const double rho = water_.density_kg_m3;
   const double surface_z = scene.pool().water_depth_m;
-  double heave = 0.0;
-  if (options_.apply_head_heave && water_.head_heave_amplitude_m > 0)
-    heave = water_.head_heave_amplitude_m * std::sin(2.0 * M_PI * t_s / water_.head_heave_period_s);
 
   const std::size_t n = ports_.size();
   const double common = turbulence_[n].step(rng);
@@ -70,7 +67,7 @@ Eigen::VectorXd PressureArrayModel::sample(const Scene& scene, const Eigen::Isom
     const PressurePort& port = ports_[k];
     const Eigen::Vector3d P = T_world_head * port.position_head_m;
     const Eigen::Vector3d nrm = (T_world_head.linear() * port.facing_head).normalized();
-    const double depth = surface_z - (P.z() + heave);
+    const double depth = surface_z - P.z();  // head heave arrives in T_world_head (HeadMotion)
     double p = options_.atmospheric_pa + rho * options_.gravity_mps2 * depth;
 
     const double g = std::sqrt(share) * common + std::sqrt(1.0 - share) * turbulence_[k].step(rng);

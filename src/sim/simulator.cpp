@@ -76,11 +76,15 @@ CaseHeader Simulator::header(const CaseSpec& spec) const {
   return h;
 }
 
+HeadMotion Simulator::head_motion(const CaseSpec& spec) const {
+  Rng env_rng = Rng::stream(config_.seed, spec.index, Stream::kEnvironment);
+  return HeadMotion(config_.rig.T_world_head_iso(), config_.water, env_rng);
+}
+
 void Simulator::run_case(const CaseSpec& spec, CaseSink& sink) const {
   const SimConfig& c = config_;
   const std::uint64_t seed = c.seed;
   Rng scene_rng = Rng::stream(seed, spec.index, Stream::kScene);
-  Rng env_rng = Rng::stream(seed, spec.index, Stream::kEnvironment);
   Rng cam_rng = Rng::stream(seed, spec.index, Stream::kCamera);
   Rng ac_rng = Rng::stream(seed, spec.index, Stream::kAcoustic);
   Rng pr_rng = Rng::stream(seed, spec.index, Stream::kPressure);
@@ -93,16 +97,9 @@ void Simulator::run_case(const CaseSpec& spec, CaseSink& sink) const {
   const LeaderMotion motion(spec, target_z, moving, c.trajectory, c.vibration, grid_bounds(c.cases), t_run, t_end,
                             scene_rng);
 
-  // The head's pose over time: fixed in the pool, heaving in the river.
-  const Eigen::Isometry3d T_world_head0 = c.rig.T_world_head_iso();
-  const double heave_phase = env_rng.uniform(0.0, 2.0 * M_PI);
-  auto head_at = [&](double t) {
-    Eigen::Isometry3d T = T_world_head0;
-    if (c.water.head_heave_amplitude_m > 0)
-      T.translation().z() +=
-          c.water.head_heave_amplitude_m * std::sin(2 * M_PI * t / c.water.head_heave_period_s + heave_phase);
-    return T;
-  };
+  // The head's pose over time (fixed in the pool, heaving in the river): one model for every sensor.
+  const HeadMotion head = head_motion(spec);
+  auto head_at = [&](double t) { return head.T_world_head_at(t); };
   const auto running = c.propulsion.thrusters(spec.truth.direction);
   const std::array<ThrusterState, 2> off{};
   auto thrusters_at = [&](double t) { return t >= t_run ? running : off; };

@@ -195,7 +195,6 @@ TEST(CameraModel, CausticsMoveAndPropellersBlur) {
   quiet.read_noise_sigma = 0;
   quiet.shot_noise_sigma_full_scale = 0;
   quiet.jet_particles_full_thrust = 0;
-  quiet.vibration_amplitude_m = 0;
   Water w = Water::pool();
   w.particle_density_per_m3 = 0;
   const Shot a = shoot(1.0, 2.9, w, 5, 320, 240, 30.0, quiet);
@@ -246,7 +245,6 @@ TEST(CameraModel, SmallHeadMotionShiftMatchesAFreshRayCast) {
   CameraSimOptions opt;
   opt.width_px = 640;
   opt.height_px = 480;
-  opt.vibration_amplitude_m = 0;
   TargetPose pose;
   pose.y_m = 1.9;
   const Scene scene(PoolGeometry{}, TargetGeometry{}, pose);
@@ -274,6 +272,47 @@ TEST(CameraModel, SmallHeadMotionShiftMatchesAFreshRayCast) {
   EXPECT_GT(c1.y - c0.y, 2.0);  // the head rose 1 cm: the target moves down by about fy 0.01 / Z
   EXPECT_NEAR(c1.x, cf.x, 0.5);
   EXPECT_NEAR(c1.y, cf.y, 0.5);
+}
+
+// One vibration model: the leader's (LeaderMotion, in TargetPose::offset_m, which every sensor
+// sees). The camera adds no target motion of its own: a still scene seen from a still head
+// covers the same pixels in every frame, and an offset in the pose moves the target by its
+// projection. (The camera drew its own 3 mm per-frame vibration before, seen by no other sensor:
+// docs/simulator/head-motion.md.)
+TEST(CameraModel, TheTargetMovesOnlyWithItsPose) {
+  const SensorRig rig = SensorRig::paper_default();
+  CameraSimOptions opt;  // the defaults
+  opt.width_px = 640;
+  opt.height_px = 480;
+  const auto thr = Propulsion{}.thrusters(Direction::kStraight);
+  TargetPose pose;
+  pose.y_m = 1.9;
+  StereoCameraModel model(opt, Water::pool(), rig.camera, 3);
+  Rng rng(3);
+  CameraTruth a, b, c;
+  model.render(Scene(PoolGeometry{}, TargetGeometry{}, pose), rig.T_world_head_iso(), 30.0, thr, rng, &a);
+  model.render(Scene(PoolGeometry{}, TargetGeometry{}, pose), rig.T_world_head_iso(), 30.25, thr, rng, &b);
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_GT(cv::countNonZero(a.target_mask[k]), 500) << k;
+    EXPECT_EQ(cv::countNonZero(a.target_mask[k] != b.target_mask[k]), 0) << "eye " << k;
+  }
+  // 1 cm along +x: the target's image moves by fx 0.01 / Z (about 3 px here) to the right.
+  TargetPose moved = pose;
+  moved.offset_m = Eigen::Vector3d(0.01, 0.0, 0.0);
+  const Scene scene1(PoolGeometry{}, TargetGeometry{}, moved);
+  model.render(scene1, rig.T_world_head_iso(), 30.5, thr, rng, &c);
+  EXPECT_FALSE(c.target_recast);  // within shift_limit_m: the cached layer is shifted
+  const Eigen::Isometry3d T_opt_world = (rig.T_world_head_iso() * rig.camera.T_head_left_optical()).inverse();
+  const Eigen::Vector3d X = T_opt_world * scene1.bounding_center();
+  const double du = model.intrinsics().fx_px * (T_opt_world.linear() * moved.offset_m).x() / X.z();
+  const cv::Moments m0 = cv::moments(a.target_mask[0], true), m1 = cv::moments(c.target_mask[0], true);
+  const double shift_u = m1.m10 / m1.m00 - m0.m10 / m0.m00, shift_v = m1.m01 / m1.m00 - m0.m01 / m0.m00;
+  std::printf("1 cm offset: target centroid moved (%.2f, %.2f) px, projection %.2f px\n", shift_u, shift_v, du);
+  EXPECT_GT(std::abs(du), 2.0);
+  // The mask is binary (the shifted layer's coverage >= 0.5): its centroid moves within half a
+  // pixel of the sub-pixel shift.
+  EXPECT_NEAR(shift_u, du, 0.5);
+  EXPECT_NEAR(shift_v, 0.0, 0.5);
 }
 
 // Writes the documentation images (docs/images/camera_*.png). Run with

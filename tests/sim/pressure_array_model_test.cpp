@@ -164,24 +164,28 @@ TEST(PressureArrayModel, RiverHeadHeaveIsARealSignal) {
   const Scene scene(PoolGeometry{}, TargetGeometry{}, TargetPose{});
   Water w = Water::river();
   w.current_mps = 0.0;  // heave alone
-  // Either the caller moves the head (the Simulator's way) or the model applies the heave.
-  for (bool by_model : {false, true}) {
-    PressureSimOptions opt;
-    opt.apply_head_heave = by_model;
+  // The heave arrives as the head's pose (HeadMotion, the one model every sensor sees); the
+  // model adds none of its own, so a head held still reads still water even in the river.
+  for (bool heaving : {false, true}) {
     Rng rng(4);
-    PressureArrayModel model(opt, WakeOptions{}, w, rig, rng);
+    PressureArrayModel model(PressureSimOptions{}, WakeOptions{}, w, rig, rng);
     double lo = 1e300, hi = -1e300;
     for (int k = 0; k < 100; ++k) {
       const double t = 0.1 * k;
       Eigen::Isometry3d T = rig.T_world_head_iso();
-      if (!by_model) T.translation().z() += w.head_heave_amplitude_m * std::sin(2 * M_PI * t / w.head_heave_period_s);
+      if (heaving) T.translation().z() += w.head_heave_amplitude_m * std::sin(2 * M_PI * t / w.head_heave_period_s);
       const double p = model.sample(scene, T, {}, t, rng)[4];
       lo = std::min(lo, p);
       hi = std::max(hi, p);
     }
-    // +-10 mm of heave: about +-98 Pa.
-    EXPECT_GT(hi - lo, 150.0) << by_model;
-    EXPECT_LT(hi - lo, 240.0) << by_model;
+    if (heaving) {
+      // +-10 mm of heave: about +-98 Pa.
+      EXPECT_GT(hi - lo, 150.0);
+      EXPECT_LT(hi - lo, 240.0);
+    } else {
+      // White noise 2.8 Pa and a 2 Pa drift: a 10 s peak-to-peak well under 40 Pa.
+      EXPECT_LT(hi - lo, 40.0);
+    }
   }
 }
 

@@ -102,6 +102,23 @@ TEST(SimConfig, OneJpegQuality) {
   EXPECT_EQ(SimConfig::load(kConfigs + "quick.yaml", {"output.jpeg_quality=50"}).output.jpeg_quality, 50);
 }
 
+// One head heave and one vibration model (docs/simulator/head-motion.md): the pressure model's
+// own heave (phase 0, against the head's drawn phase: switched on, the ports saw a second heave
+// the camera and rangers did not) and the camera's own per-frame target vibration (which no
+// other sensor saw) are gone, and their keys with them.
+TEST(SimConfig, OneHeadHeaveAndOneVibration) {
+  const std::pair<std::string, std::string> settings[] = {{"pressure.apply_head_heave", "true"},
+                                                          {"camera.vibration_amplitude_m", "0.003"}};
+  for (const auto& [key, value] : settings) {
+    try {
+      SimConfig::load(kConfigs + "quick.yaml", {key + "=" + value});
+      FAIL() << key << " was a second model of the head's heave or of the leader's vibration; it must not be accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key + ": unknown key"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Every ranger pings in one cycle: a ranger whose rate differs is rejected, not silently ignored.
 TEST(SimConfig, RejectsRangersWithDifferentRates) {
   try {
@@ -182,6 +199,64 @@ TEST(Simulator, FaultsShowInTheData) {
     }
   }
   fs::remove_all(dir);
+}
+
+// Keeps the pressure samples of a case.
+struct PressureRecorder : CaseSink {
+  std::vector<double> t_s;
+  std::vector<Eigen::VectorXd> p_pa;
+  std::vector<bool> still;
+  void add_frame(double, const cv::Mat&, const cv::Mat&) override {}
+  void add_range(double, int, double) override {}
+  void add_pressure(double t, const Eigen::VectorXd& p, bool s) override {
+    t_s.push_back(t);
+    p_pa.push_back(p);
+    still.push_back(s);
+  }
+  void add_truth(double, const GroundTruth&) override {}
+  void commit() override {}
+};
+
+// The one head heave reaches the ports: in the river's still water (no wake), the ports' mean
+// pressure follows -rho g HeadMotion::heave_m(t), the case's drawn phase included, with the
+// hydrostatic slope rho g = 998 * 9.81 = 9790 Pa/m. The same HeadMotion poses the camera and
+// the rangers (Simulator::run_case hands every model head_motion(spec).T_world_head_at(t)).
+TEST(Simulator, PressureFollowsTheOneHeadHeave) {
+  const Simulator sim(small_config({"water.preset=river", "cases.only=[x100_y190_S]", "timeline.still_water_s=10",
+                                    "timeline.frames_per_case=1"}));
+  const CaseSpec& spec = sim.cases().at(0);
+  PressureRecorder rec;
+  sim.run_case(spec, rec);
+  const HeadMotion head = sim.head_motion(spec);
+  std::vector<double> h, s;
+  for (std::size_t k = 0; k < rec.t_s.size(); ++k)
+    if (rec.still[k]) {
+      h.push_back(head.heave_m(rec.t_s[k]));
+      s.push_back(rec.p_pa[k].mean());
+    }
+  ASSERT_EQ(h.size(), 100u);  // 10 s at 10 Hz: four heave periods
+  const auto mean = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m += x / static_cast<double>(v.size());
+    return m;
+  };
+  const double mh = mean(h), ms = mean(s);
+  double shh = 0, sss = 0, shs = 0;
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    shh += (h[k] - mh) * (h[k] - mh);
+    sss += (s[k] - ms) * (s[k] - ms);
+    shs += (h[k] - mh) * (s[k] - ms);
+  }
+  const double slope = shs / shh, corr = shs / std::sqrt(shh * sss);
+  std::printf("ports' mean pressure vs head heave: slope %.0f Pa/m, correlation %.4f (phase %.3f rad)\n", slope, corr,
+              head.phase_rad());
+  EXPECT_NEAR(slope, -998 * 9.81, 0.03 * 998 * 9.81);
+  EXPECT_LT(corr, -0.98);
+  // The head's pose is the mounting pose raised by that heave, nothing else.
+  const Eigen::Isometry3d T = head.T_world_head_at(12.3), T0 = sim.config().rig.T_world_head_iso();
+  EXPECT_TRUE(T.linear().isApprox(T0.linear()));
+  EXPECT_NEAR((T.translation() - T0.translation() - Eigen::Vector3d(0, 0, head.heave_m(12.3))).norm(), 0.0, 1e-12);
+  EXPECT_GT(std::abs(head.heave_m(12.3)) + std::abs(head.heave_m(12.9)), 1e-3);
 }
 
 TEST(Simulator, MovingLeaderRecordsItsTruth) {

@@ -3,13 +3,13 @@
 // channel from the revised Akkaynak-Treibitz underwater image-formation model, tiled floor and
 // walls under animated surface caustics, Snell's window and total internal reflection at the
 // surface, motion-blurred propeller discs, bubbles and particles in the jets, marine snow,
-// target-frame vibration, forward scatter and non-uniform water (river), and a sensor model
-// (shot + read noise, vignetting, exposure, gamma). The numbers and their sources are in
-// docs/simulator/camera.md. Simulator code only: no estimator may include this.
+// forward scatter and non-uniform water (river), and a sensor model (shot + read noise,
+// vignetting, exposure, gamma). The numbers and their sources are in docs/simulator/camera.md.
+// Simulator code only: no estimator may include this.
 //
 // Cost: the static pool (per head pose) and the target (per relative head-target pose) are
-// ray-cast once and cached; small relative displacements (vibration, river heave of the target
-// in the image) shift the cached target layer with sub-pixel accuracy instead of re-casting.
+// ray-cast once and cached; small relative displacements (the leader's vibration, the head's
+// heave) shift the cached target layer with sub-pixel accuracy instead of re-casting.
 #pragma once
 
 #include <array>
@@ -79,8 +79,7 @@ struct CameraSimOptions {
   double snow_diameter_m = 0.0008;
   double snow_max_range_m = 1.5;         ///< farther particles merge into the backscatter
   double snow_albedo = 0.7;
-  // Target vibration (drawn here per frame; TargetPose::offset_m stays for deliberate offsets).
-  double vibration_amplitude_m = 0.003;  ///< sd of the per-frame frame displacement per axis
+  // Small relative motion (the leader's vibration, TargetPose::offset_m; head heave).
   double shift_limit_m = 0.02;           ///< relative displacements above this re-cast the target
   // Sensor.
   double read_noise_sigma = 0.010;       ///< of full scale, linear
@@ -130,7 +129,6 @@ struct CameraSimOptions {
     v("snow_diameter_m", snow_diameter_m, "marine snow particle diameter [m]");
     v("snow_max_range_m", snow_max_range_m, "marine snow is drawn up to this range [m]");
     v("snow_albedo", snow_albedo, "marine snow albedo");
-    v("vibration_amplitude_m", vibration_amplitude_m, "sd of the target frame's per-frame displacement [m]");
     v("shift_limit_m", shift_limit_m, "relative head-target displacement handled by an image shift [m]");
     v("read_noise_sigma", read_noise_sigma, "read noise sd, fraction of full scale");
     v("shot_noise_sigma_full_scale", shot_noise_sigma_full_scale, "shot noise sd at full scale");
@@ -148,7 +146,6 @@ struct CameraTruth {
   std::array<double, 2> fraction_in_view{{0, 0}};  ///< share of target surface samples inside the image
   std::array<double, 2> contrast{{0, 0}};  ///< RMS luminance contrast target vs surrounding background
   std::array<double, 2> background_contrast{{0, 0}};  ///< same measure of the background ring itself
-  Eigen::Vector3d vibration_offset_m = Eigen::Vector3d::Zero();  ///< drawn frame displacement
   bool target_recast = false;           ///< this frame ray-cast the target anew (cache miss)
 };
 
@@ -167,7 +164,9 @@ class StereoCameraModel {
   StereoCameraModel(const StereoCameraModel&) = delete;
   StereoCameraModel& operator=(const StereoCameraModel&) = delete;
 
-  /// One stereo pair at time t_s. Per-frame randomness (vibration, particles, noise) comes from
+  /// One stereo pair at time t_s, of the scene as posed (the leader's vibration is in
+  /// scene.pose().offset_m) from the head at T_world_head: the camera adds no motion of its
+  /// own. Per-frame randomness (particles, noise) comes from
   /// `rng`; the per-case static randomness (tile shades, ripples, water patchiness) from the seed.
   StereoImages render(const Scene& scene, const Eigen::Isometry3d& T_world_head, double t_s,
                       const std::array<ThrusterState, 2>& thrusters, Rng& rng, CameraTruth* truth = nullptr);

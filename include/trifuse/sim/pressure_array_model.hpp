@@ -1,6 +1,7 @@
 // PressureArrayModel: what the head's MS5837 pressure ports read, sample by sample: the
-// atmosphere and the water column above each port (head heave included), the dynamic pressure
-// of the thrusters' wake and the river current at the port with the port's angular response,
+// atmosphere and the water column above each port (at the head pose it is given: head heave
+// comes from HeadMotion, as for every sensor), the dynamic pressure of the thrusters' wake and
+// the river current at the port with the port's angular response,
 // the wake's turbulent fluctuation (Gauss-Markov in time, partly shared between ports), and the
 // sensor's own offset, drift, noise and 1 Pa output step. Simulator code only: no estimator may
 // include this. Physics, numbers and sources: docs/simulator/pressure.md.
@@ -37,8 +38,6 @@ struct PressureSimOptions {
   double drift_tau_s = 5.0;
   double white_noise_pa = 2.8;            ///< RMS at OSR 2048 [S]
   double quantization_pa = 1.0;           ///< output step [S]
-  bool apply_head_heave = false;          ///< add Water::head_heave_* to the ports' depth; off by default:
-                                          ///< the Simulator moves T_world_head itself, for every sensor
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -53,7 +52,6 @@ struct PressureSimOptions {
     v("drift_tau_s", drift_tau_s, "correlation time of the drift [s]");
     v("white_noise_pa", white_noise_pa, "RMS white noise per sample [Pa]");
     v("quantization_pa", quantization_pa, "output step [Pa]");
-    v("apply_head_heave", apply_head_heave, "add the water's head heave to the ports' depth (off when the caller moves T_world_head)");
   }
 };
 
@@ -68,8 +66,10 @@ class PressureArrayModel {
   /// (the drift and turbulence processes step with it).
   double sample_period_s() const { return sample_period_s_; }
 
-  /// Absolute pressure [Pa] of every port in rig order, quantized. Call every sample_period_s(),
-  /// in time order; the propellers count as started at the first call with non-zero thrust.
+  /// Absolute pressure [Pa] of every port in rig order, quantized, with the head at
+  /// `T_world_head` (HeadMotion's pose: the model adds no head motion of its own). Call every
+  /// sample_period_s(), in time order; the propellers count as started at the first call with
+  /// non-zero thrust.
   Eigen::VectorXd sample(const Scene& scene, const Eigen::Isometry3d& T_world_head,
                          const std::array<ThrusterState, 2>& thrusters, double t_s, Rng& rng);
 

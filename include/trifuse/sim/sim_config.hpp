@@ -57,7 +57,8 @@ struct TrajectoryOptions {
   }
 };
 
-/// The leader's frame shakes a few mm in the flow [E].
+/// The leader's frame shakes a few mm in the flow [E]: the one vibration model (LeaderMotion),
+/// in the pose every sensor sees, so camera, rangers and wake agree.
 struct VibrationOptions {
   double amplitude_m = 0.003;
   double frequency_hz = 1.7;
@@ -94,13 +95,7 @@ struct SimConfig {
   Water water = Water::pool();
   Timeline timeline;
   CasePlanOptions cases;
-  /// The leader's vibration comes from `vibration` (shared by every modality, so camera,
-  /// rangers and wake agree); the camera's own per-frame jitter is off by default here.
-  CameraSimOptions camera = [] {
-    CameraSimOptions c;
-    c.vibration_amplitude_m = 0.0;
-    return c;
-  }();
+  CameraSimOptions camera;
   AcousticSimOptions acoustic;
   WakeOptions wake;
   PressureSimOptions pressure;

@@ -10,6 +10,7 @@
 
 #include "trifuse/core/case_sink.hpp"
 #include "trifuse/sim/case_plan.hpp"
+#include "trifuse/sim/head_motion.hpp"
 #include "trifuse/sim/sim_config.hpp"
 
 namespace trifuse::sim {
@@ -25,6 +26,9 @@ class Simulator {
 
   /// The header of a case: id, truth, environment (water, temperature, current, faults, ...).
   CaseHeader header(const CaseSpec& spec) const;
+  /// The head's motion in a case: the one pose over time that every sensor of the case sees.
+  HeadMotion head_motion(const CaseSpec& spec) const;
+
   /// Simulates one case into `sink` and commits it.
   void run_case(const CaseSpec& spec, CaseSink& sink) const;
 
