@@ -54,10 +54,27 @@ TEST(CasePlan, SelectionKeepsTheIndexSoStreamsDoNotShift) {
   ASSERT_EQ(cases.size(), 2u);
   EXPECT_EQ(cases[0].id, "x040_y070_R");
   EXPECT_EQ(cases[0].index, 2u);
-  EXPECT_EQ(cases[1].index, plan_cases(Variant::kPaper, {}, 1)[cases[1].index].index);
+  // Each selected case keeps its place in the full plan (the index its streams are drawn
+  // with). Locations run x-major: x = 1.0 m is the 4th of 7 columns, y = 1.9 m the 4th of 6
+  // rows, so x100_y190 is location 3 * 6 + 3 = 21, and S the 2nd of L, S, R: 3 * 21 + 1 = 64.
+  const auto full = plan_cases(Variant::kPaper, {}, 1);
+  EXPECT_EQ(cases[1].id, "x100_y190_S");
+  EXPECT_EQ(cases[1].index, 64u);
+  for (const auto& c : cases) {
+    ASSERT_LT(c.index, full.size());
+    EXPECT_EQ(full[c.index].id, c.id);
+    EXPECT_EQ(full[c.index].truth.x_m, c.truth.x_m);
+    EXPECT_EQ(full[c.index].truth.y_m, c.truth.y_m);
+    EXPECT_EQ(full[c.index].truth.heading_rad, c.truth.heading_rad);
+  }
   o.only.clear();
   o.limit = 5;
-  EXPECT_EQ(plan_cases(Variant::kPaper, o, 1).size(), 5u);
+  const auto first5 = plan_cases(Variant::kPaper, o, 1);
+  ASSERT_EQ(first5.size(), 5u);
+  for (std::size_t i = 0; i < first5.size(); ++i) {
+    EXPECT_EQ(first5[i].index, i);
+    EXPECT_EQ(first5[i].id, full[i].id);
+  }
 }
 
 TEST(CasePlan, ValidateListsEveryProblem) {

@@ -189,24 +189,36 @@ TEST(PressureArrayModel, RiverHeadHeaveIsARealSignal) {
   }
 }
 
+// The river current loads the port facing it (port 4, facing +y, into the -y current) with its
+// stagnation pressure 0.5 rho U^2 = 0.5 * 998 * 0.3^2 = 44.9 Pa, at all times (still water
+// too). Two runs of one seed, with and without the current, draw the same offsets, drift,
+// noise and turbulence, so their difference is the current's load alone.
 TEST(PressureArrayModel, RiverCurrentAddsItsStagnationLoad) {
   Water w = Water::river();
   w.head_heave_amplitude_m = 0.0;
-  const CaseResult r = simulate(1.0, 2.9, Direction::kStraight, 31, w, 10.0, 10.0);
-  // The current flows all the time (still segment too): 0.5 rho U^2 = 45 Pa at 0.3 m/s is in the
-  // baseline; what the running far target adds stays small. Check the absolute level instead.
-  const double expected = 101325.0 + 998 * 9.81 * 0.25 + 0.5 * 998 * 0.3 * 0.3;
-  double mean = 0;
-  for (int k = 0; k < 100; ++k) mean += r.samples[static_cast<std::size_t>(k)][4] / 100.0;
-  EXPECT_NEAR(mean, expected, 3 * 400.0);  // the sensor's own offset N(0, 400 Pa) dominates
-  // With the offset removed by construction order: compare against a pool run of the same seed.
   Water calm = w;
   calm.current_mps = 0.0;
   calm.current_turbulence = 0.0;
+  const double q = 0.5 * 998 * 0.3 * 0.3;  // 44.9 Pa
+  {
+    // A steady current: every still-water sample differs by q, up to the 1 Pa output step of
+    // each run.
+    Water steady = w;
+    steady.current_turbulence = 0.0;
+    const CaseResult r = simulate(1.0, 2.9, Direction::kStraight, 31, steady, 10.0, 10.0);
+    const CaseResult c = simulate(1.0, 2.9, Direction::kStraight, 31, calm, 10.0, 10.0);
+    for (int k = 0; k < 100; ++k) {
+      const double d = r.samples[static_cast<std::size_t>(k)][4] - c.samples[static_cast<std::size_t>(k)][4];
+      EXPECT_NEAR(d, q, 1.0) << k;
+    }
+  }
+  // A turbulent current (intensity 0.1): the port sees 0.5 rho (U + u')^2, q (1 + 0.1^2) on
+  // average; the 10 s mean of the fluctuation's cross term 2 U u' keeps it within 5 Pa.
+  const CaseResult r = simulate(1.0, 2.9, Direction::kStraight, 31, w, 10.0, 10.0);
   const CaseResult c = simulate(1.0, 2.9, Direction::kStraight, 31, calm, 10.0, 10.0);
   double diff = 0;
   for (int k = 0; k < 100; ++k) diff += (r.samples[static_cast<std::size_t>(k)][4] - c.samples[static_cast<std::size_t>(k)][4]) / 100.0;
-  EXPECT_NEAR(diff, 0.5 * 998 * 0.3 * 0.3 * (1 + 0.1 * 0.1), 5.0);
+  EXPECT_NEAR(diff, q * (1 + 0.1 * 0.1), 5.0);
 }
 
 TEST(PressureArrayModel, DeterministicPerSeed) {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -154,6 +155,8 @@ TEST(Simulator, SameSeedSameBytesAnyThreadCountOtherSeedOtherBytes) {
   for (const auto& d : {a, b, c}) fs::remove_all(d);
 }
 
+// configs/sim/faults.yaml's five faults, each where its window says and nowhere else. The case
+// runs 0 to 72.5 s: still water to 30 s, frames every 0.25 s from 62 s to 71.75 s, a 0.5 s tail.
 TEST(Simulator, FaultsShowInTheData) {
   const fs::path dir = temp_dir("faults");
   SimConfig config = SimConfig::load(kConfigs + "faults.yaml",
@@ -162,42 +165,79 @@ TEST(Simulator, FaultsShowInTheData) {
   write_dataset(config, dir, 1);
   const data::DatasetReader reader(dir.string());
   const data::CaseReader cr = reader.open_case("x100_y090_S");
-  // Dead ranger 1 from 66 s: only NaN after; it heard the target before.
-  int before = 0, after_finite = 0;
+  // Dead ranger 1 from 66 s: it heard the target before, and every one of its pings after is NaN,
+  // while its mirror image, ranger 2, goes on hearing it.
+  int before = 0, after = 0, after_finite = 0, mirror_after_finite = 0;
   for (const auto& row : cr.acoustic()) {
+    if (row.sensor == 2 && row.t_s >= 66 && std::isfinite(row.range_m)) ++mirror_after_finite;
     if (row.sensor != 1) continue;
     if (row.t_s < 66 && std::isfinite(row.range_m)) ++before;
-    if (row.t_s >= 66 && std::isfinite(row.range_m)) ++after_finite;
+    if (row.t_s >= 66) {
+      ++after;
+      if (std::isfinite(row.range_m)) ++after_finite;
+    }
   }
-  EXPECT_GT(before, 100);
+  EXPECT_GT(before, 300);  // 30 s to 66 s at 10 Hz: 360 pings
+  EXPECT_EQ(after, 66);  // cycles from 66 s to 72.5 s at 10 Hz
   EXPECT_EQ(after_finite, 0);
-  // Port 4 stuck from 50 s; port 8 saturated from 67 s.
-  double stuck = NAN;
-  bool constant = true, saturated = true;
+  EXPECT_GT(mirror_after_finite, 60);
+  // Port 4 stuck from 50 s at its last reading; port 8 saturated (full scale) from 67 s.
+  double last_free = NAN, stuck = NAN;
+  std::set<double> free_values;
+  int n_stuck = 0, n_saturated = 0;
+  bool constant = true, saturated = true, saturated_early = false;
   for (const auto& row : cr.pressure()) {
-    if (row.t_s >= 50) {
+    if (row.t_s < 50) {
+      last_free = row.p_abs_pa[4];
+      free_values.insert(row.p_abs_pa[4]);
+    } else {
       if (std::isnan(stuck)) stuck = row.p_abs_pa[4];
       constant = constant && row.p_abs_pa[4] == stuck;
+      ++n_stuck;
     }
-    if (row.t_s >= 67) saturated = saturated && row.p_abs_pa[8] == 120000.0;
+    if (row.t_s >= 67) {
+      saturated = saturated && row.p_abs_pa[8] == 120000.0;
+      ++n_saturated;
+    } else {
+      saturated_early = saturated_early || row.p_abs_pa[8] > 110000.0;
+    }
   }
+  EXPECT_EQ(n_stuck, 226);     // 50 s to 72.5 s at 10 Hz, both ends
+  EXPECT_EQ(n_saturated, 56);  // 67 s to 72.5 s
+  EXPECT_GT(free_values.size(), 5u);  // the free port's reading moves (noise, drift, wake)
+  EXPECT_EQ(stuck, last_free);
   EXPECT_TRUE(constant);
   EXPECT_TRUE(saturated);
-  // Black between 64 and 65.5 s, frozen between 69 and 71 s.
+  EXPECT_FALSE(saturated_early);
+  // Black for 64 <= t < 65.5 s (read noise of a covered lens), frozen for 69 <= t < 71 s (the
+  // frame of 68.75 s repeated); every other frame is a new, lit image.
   data::ObservationOptions oo;
   oo.pressure_window_samples = 4;
+  int n_black = 0, n_frozen = 0, n_live = 0;
+  cv::Mat last_live;
   for (std::size_t f = 0; f < cr.frame_count(); ++f) {
     const double t = cr.frame_time_s(f);
     const Observation obs = cr.observation(f, oo);
     ASSERT_TRUE(obs.stereo.has_value());
-    const double mean = cv::mean(obs.stereo->left)[1];
-    if (t >= 64 && t < 65.5) EXPECT_LT(mean, 5.0) << t;
-    if (t < 64) EXPECT_GT(mean, 10.0) << t;
-    if (t > 69.1 && t < 71) {
-      const Observation prev = cr.observation(f - 1, oo);
-      EXPECT_EQ(cv::norm(obs.stereo->left, prev.stereo->left, cv::NORM_L1), 0.0) << t;
+    const cv::Mat& left = obs.stereo->left;
+    const double mean = cv::mean(left)[1];
+    if (t >= 64 && t < 65.5) {
+      ++n_black;
+      EXPECT_LT(mean, 5.0) << t;
+    } else if (t >= 69 && t < 71) {
+      ++n_frozen;
+      ASSERT_FALSE(last_live.empty());
+      EXPECT_EQ(cv::norm(left, last_live, cv::NORM_L1), 0.0) << t;
+    } else {
+      ++n_live;
+      EXPECT_GT(mean, 10.0) << t;
+      if (!last_live.empty()) EXPECT_GT(cv::norm(left, last_live, cv::NORM_L1), 0.0) << t;
+      last_live = left.clone();
     }
   }
+  EXPECT_EQ(n_black, 6);
+  EXPECT_EQ(n_frozen, 8);
+  EXPECT_EQ(n_live, 26);
   fs::remove_all(dir);
 }
 
@@ -259,19 +299,32 @@ TEST(Simulator, PressureFollowsTheOneHeadHeave) {
   EXPECT_GT(std::abs(head.heave_m(12.3)) + std::abs(head.heave_m(12.9)), 1e-3);
 }
 
+// A moving leader records where it is at every frame: it moves at its speed, turns at its rate
+// (no heading wander here, so the turn is exact) and has come far from its grid pose.
 TEST(Simulator, MovingLeaderRecordsItsTruth) {
   const fs::path dir = temp_dir("traj");
   SimConfig config = SimConfig::load(kConfigs + "trajectory.yaml",
                                      {"cases.only=[traj_x100_y170_L]", "timeline.frames_per_case=20",
-                                      "camera.width_px=64", "camera.height_px=48", "trajectory.speed_mps=0.05"});
+                                      "camera.width_px=64", "camera.height_px=48", "trajectory.speed_mps=0.05",
+                                      "trajectory.wander_deg=0"});
   write_dataset(config, dir, 1);
   const data::DatasetReader reader(dir.string());
   const data::CaseReader cr = reader.open_case("traj_x100_y170_L");
-  const GroundTruth first = cr.truth_at(cr.frame_time_s(0));
+  ASSERT_EQ(cr.frame_count(), 20u);
+  // Frame to frame (0.25 s): 5 cm/s x 0.25 s = 12.5 mm along the path (the chord of a 1.5 deg/s
+  // arc is shorter by 2e-8 m), and a left turn of 1.5 deg/s x 0.25 s = 0.375 deg.
+  for (std::size_t f = 1; f < cr.frame_count(); ++f) {
+    const GroundTruth a = cr.truth_at(cr.frame_time_s(f - 1)), b = cr.truth_at(cr.frame_time_s(f));
+    EXPECT_NEAR(std::hypot(b.x_m - a.x_m, b.y_m - a.y_m), 0.05 * 0.25, 1e-6) << f;
+    EXPECT_NEAR(b.heading_rad - a.heading_rad, 1.5 * M_PI / 180 * 0.25, 1e-9) << f;
+  }
+  // 32 s of run-in plus 4.75 s of frames at 5 cm/s: 1.84 m of path. Reflected off the grid's
+  // bounds, it ends 1.13 m from its grid pose: well over a metre.
+  const GroundTruth start = cr.header().truth;
   const GroundTruth last = cr.truth_at(cr.frame_time_s(cr.frame_count() - 1));
-  // 32 s of run-in plus 5 s of frames at 5 cm/s: well over a metre... bounded by the grid.
-  EXPECT_GT(std::hypot(last.x_m - first.x_m, last.y_m - first.y_m), 0.1);
-  EXPECT_GT(last.heading_rad, first.heading_rad);  // a left turn
+  EXPECT_EQ(start.x_m, 1.0);
+  EXPECT_EQ(start.y_m, 1.7);
+  EXPECT_GT(std::hypot(last.x_m - start.x_m, last.y_m - start.y_m), 1.0);
   EXPECT_TRUE(data::check_dataset(dir.string()).empty());
   fs::remove_all(dir);
 }
