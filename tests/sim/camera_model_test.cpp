@@ -315,6 +315,75 @@ TEST(CameraModel, TheTargetMovesOnlyWithItsPose) {
   EXPECT_NEAR(shift_v, 0.0, 0.5);
 }
 
+// Pins today's images: FNV-1a of the bytes of small renders of fixed scenes, both eyes, depth and
+// mask included, over three frames of one model: the first casts everything; the second has
+// the head raised 4 mm and the leader offset 2 mm (the cached target layer is shifted, the
+// background re-cast, the caustics move on); the third raises the head 10 mm more within 10 ms
+// (camera-motion blur). A refactoring of the renderer must keep every checksum; a physics change
+// updates them and says why in its commit.
+std::uint64_t fnv1a(std::uint64_t h, const cv::Mat& m) {
+  const cv::Mat c = m.isContinuous() ? m : m.clone();
+  const auto* p = c.ptr<std::uint8_t>();
+  for (std::size_t i = 0; i < c.total() * c.elemSize(); ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
+std::uint64_t render_checksum(double x, double y, const Water& water, bool running, int* target_px) {
+  const SensorRig rig = SensorRig::paper_default();
+  CameraSimOptions opt;
+  opt.width_px = 128;
+  opt.height_px = 96;
+  TargetPose pose;
+  pose.x_m = x;
+  pose.y_m = y;
+  pose.heading_rad = 0.3;
+  const std::array<ThrusterState, 2> off{};
+  const auto thr = running ? Propulsion{}.thrusters(Direction::kLeft) : off;
+  StereoCameraModel model(opt, water, rig.camera, 21);
+  Rng rng = Rng::stream(21, 0, Stream::kCamera);
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  *target_px = 0;
+  const double times[3] = {30.0, 30.25, 30.26};
+  const double heave_m[3] = {0.0, 0.004, 0.014};
+  for (int f = 0; f < 3; ++f) {
+    Eigen::Isometry3d head = rig.T_world_head_iso();
+    head.translation().z() += heave_m[f];
+    TargetPose p = pose;
+    if (f > 0) p.offset_m = Eigen::Vector3d(0.002, 0.0, -0.001);
+    CameraTruth truth;
+    const StereoImages im = model.render(Scene(PoolGeometry{}, TargetGeometry{}, p), head, times[f], thr, rng, &truth);
+    if (f > 0) EXPECT_FALSE(truth.target_recast) << "frame " << f << " should shift the cached target layer";
+    for (const cv::Mat& m : {im.left, im.right, truth.depth_m[0], truth.depth_m[1], truth.target_mask[0], truth.target_mask[1]})
+      h = fnv1a(h, m);
+    *target_px += cv::countNonZero(truth.target_mask[0]) + cv::countNonZero(truth.target_mask[1]);
+  }
+  return h;
+}
+
+TEST(CameraModel, ImagesArePinned) {
+  struct Case {
+    const char* name;
+    double x, y;
+    bool river, running;
+    std::uint64_t checksum;
+  };
+  const Case cases[] = {
+      {"pool, near, running", 1.0, 0.7, false, true, 0x308f0ecfac9bf636ull},
+      {"pool, far, running", 0.8, 2.9, false, true, 0xdfa88c71ba07233aull},
+      {"pool, near, at rest", 1.1, 0.9, false, false, 0x23d7636c0a2cb5bfull},
+      {"river, near, running", 1.0, 0.9, true, true, 0xb795b50aac991d74ull},
+      {"pool, no leader in view", 1.0, 0.2, false, true, 0x54bbaa70f4cae4daull},  // behind the head
+      {"river, no leader in view", 0.5, 0.1, true, false, 0x2314641f2d4513ebull},
+  };
+  for (const Case& c : cases) {
+    int target_px = 0;
+    const std::uint64_t h = render_checksum(c.x, c.y, c.river ? Water::river() : Water::pool(), c.running, &target_px);
+    std::printf("%-26s 0x%016llxull, %d target pixels\n", c.name, static_cast<unsigned long long>(h), target_px);
+    EXPECT_EQ(target_px == 0, std::string(c.name).find("no leader") != std::string::npos) << c.name;
+    EXPECT_EQ(h, c.checksum) << c.name;
+  }
+}
+
 // Writes the documentation images (docs/images/camera_*.png). Run with
 //   trifuse_sim_tests --gtest_also_run_disabled_tests --gtest_filter='*WriteSampleImages*'
 TEST(CameraModel, DISABLED_WriteSampleImages) {
