@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "case_yaml.hpp"
 #include "layout.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/direction.hpp"
@@ -18,178 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int line_of(const YAML::Node& n) {
-  if (!n.IsDefined()) return 0;
-  const YAML::Mark m = n.Mark();
-  return m.is_null() || m.line < 0 ? 0 : m.line + 1;
-}
-
 std::string fmt(double v) { return layout::format_number(v); }
-
-// --- case.yaml ------------------------------------------------------------------------------
-
-struct CaseYaml {
-  CaseHeader header;
-  std::string frames_file, acoustic_file, pressure_file, truth_file;
-  long long frames = -1, acoustic_rows = -1, pressure_rows = -1, still_rows = -1, truth_rows = -1;
-  bool has_truth_series = false;
-  int frames_line = 0, acoustic_line = 0, pressure_line = 0, truth_line = 0;
-};
-
-class YamlChecker {
- public:
-  YamlChecker(std::string file, const Report& report) : file_(std::move(file)), report_(report) {}
-
-  void problem(const YAML::Node& at, const std::string& message) {
-    ok_ = false;
-    report_({file_, line_of(at), message});
-  }
-  // The child `key` of mapping `parent`, or an undefined node after reporting it missing.
-  YAML::Node need(const YAML::Node& parent, const char* key, const std::string& path) {
-    const std::string full = path.empty() ? key : path + "." + key;
-    if (!parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    const YAML::Node& cparent = parent;
-    YAML::Node child = cparent[key];
-    if (!child.IsDefined()) {
-      problem(parent, "missing key '" + full + "'");
-      return YAML::Node(YAML::NodeType::Undefined);
-    }
-    return child;
-  }
-  YAML::Node need_map(const YAML::Node& parent, const char* key, const std::string& path) {
-    YAML::Node n = need(parent, key, path);
-    if (n.IsDefined() && !n.IsMap()) {
-      problem(n, "key '" + (path.empty() ? std::string(key) : path + "." + key) + "': expected a mapping");
-      return YAML::Node(YAML::NodeType::Undefined);
-    }
-    return n;
-  }
-  bool number(const YAML::Node& parent, const char* key, const std::string& path, double& out) {
-    YAML::Node n = need(parent, key, path);
-    if (!n.IsDefined()) return false;
-    if (!n.IsScalar() || !layout::parse_number(n.Scalar(), out) || !std::isfinite(out)) {
-      problem(n, "key '" + path + "." + key + "': expected a finite number, got " + config::detail::describe_node(n));
-      return false;
-    }
-    return true;
-  }
-  bool count(const YAML::Node& parent, const char* key, const std::string& path, long long& out) {
-    YAML::Node n = need(parent, key, path);
-    if (!n.IsDefined()) return false;
-    if (!n.IsScalar() || !layout::parse_int(n.Scalar(), out) || out < 0) {
-      problem(n, "key '" + path + "." + key + "': expected a non-negative integer, got " +
-                     config::detail::describe_node(n));
-      out = -1;
-      return false;
-    }
-    return true;
-  }
-  bool file_name(const YAML::Node& parent, const char* key, const std::string& path, std::string& out) {
-    YAML::Node n = need(parent, key, path);
-    if (!n.IsDefined()) return false;
-    if (!n.IsScalar() || n.Scalar().empty() || n.Scalar().find('/') != std::string::npos || n.Scalar() == "." ||
-        n.Scalar() == "..") {
-      problem(n, "key '" + path + "." + key + "': expected a file name in the case directory, got " +
-                     config::detail::describe_node(n));
-      return false;
-    }
-    out = n.Scalar();
-    return true;
-  }
-  bool ok() const { return ok_; }
-
- private:
-  std::string file_;
-  const Report& report_;
-  bool ok_ = true;
-};
-
-std::optional<CaseYaml> read_case_yaml(const std::string& path, const std::string& id, const Report& report) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    report({path, 0, "missing file"});
-    return std::nullopt;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(ss.str());
-  } catch (const YAML::Exception& e) {
-    report({path, e.mark.line + 1, "YAML syntax error: " + e.msg});
-    return std::nullopt;
-  }
-  YamlChecker c(path, report);
-  if (!root.IsMap()) {
-    c.problem(root, "expected a mapping");
-    return std::nullopt;
-  }
-  CaseYaml out;
-  const YAML::Node idn = c.need(root, "id", "");
-  if (idn.IsDefined()) {
-    if (!idn.IsScalar()) c.problem(idn, "key 'id': expected a string");
-    else if (idn.Scalar() != id)
-      c.problem(idn, "key 'id': '" + idn.Scalar() + "' does not match the case directory '" + id + "'");
-  }
-  out.header.id = id;
-
-  const YAML::Node truth = c.need_map(root, "truth", "");
-  if (truth.IsDefined()) {
-    c.number(truth, "x_m", "truth", out.header.truth.x_m);
-    c.number(truth, "y_m", "truth", out.header.truth.y_m);
-    c.number(truth, "heading_rad", "truth", out.header.truth.heading_rad);
-    const YAML::Node d = c.need(truth, "direction", "truth");
-    if (d.IsDefined()) {
-      const auto dir = d.IsScalar() ? parse_direction(d.Scalar()) : std::nullopt;
-      if (!dir) c.problem(d, "key 'truth.direction': expected L, S or R, got " + config::detail::describe_node(d));
-      else out.header.truth.direction = *dir;
-    }
-  }
-  const YAML::Node env = c.need(root, "environment", "");
-  if (env.IsDefined()) {
-    if (!env.IsNull() && !env.IsMap()) c.problem(env, "key 'environment': expected a mapping or null");
-    else out.header.environment = YAML::Clone(env);
-  }
-  const YAML::Node cam = c.need_map(root, "camera", "");
-  if (cam.IsDefined()) {
-    out.frames_line = line_of(cam);
-    c.file_name(cam, "index", "camera", out.frames_file);
-    c.count(cam, "frames", "camera", out.frames);
-  }
-  const YAML::Node ac = c.need_map(root, "acoustic", "");
-  if (ac.IsDefined()) {
-    out.acoustic_line = line_of(ac);
-    c.file_name(ac, "file", "acoustic", out.acoustic_file);
-    c.count(ac, "rows", "acoustic", out.acoustic_rows);
-  }
-  const YAML::Node pr = c.need_map(root, "pressure", "");
-  if (pr.IsDefined()) {
-    out.pressure_line = line_of(pr);
-    c.file_name(pr, "file", "pressure", out.pressure_file);
-    c.count(pr, "rows", "pressure", out.pressure_rows);
-    c.count(pr, "still_rows", "pressure", out.still_rows);
-  }
-  const YAML::Node& croot = root;
-  const YAML::Node ts = croot["truth_series"];
-  if (ts.IsDefined()) {
-    if (!ts.IsMap()) {
-      c.problem(ts, "key 'truth_series': expected a mapping");
-    } else {
-      out.has_truth_series = true;
-      out.truth_line = line_of(ts);
-      c.file_name(ts, "file", "truth_series", out.truth_file);
-      c.count(ts, "rows", "truth_series", out.truth_rows);
-    }
-  }
-  static const char* kKnown[] = {"id", "truth", "environment", "camera", "acoustic", "pressure", "truth_series"};
-  for (const auto& kv : root) {
-    const std::string key = kv.first.Scalar();
-    bool known = false;
-    for (const char* k : kKnown) known = known || key == k;
-    if (!known) c.problem(kv.first, "unknown key '" + key + "'");
-  }
-  return out;
-}
 
 // --- CSV ------------------------------------------------------------------------------------
 
@@ -311,6 +141,39 @@ void check_count(const std::string& csv, long long got, long long declared, cons
                       std::to_string(declared) + (got < declared ? " (truncated?)" : "")});
 }
 
+// The files case.yaml names, or the standard names when it is missing or lacks them (so the
+// CSVs are still checked), and the declared counts, or -1 when unknown.
+struct Declared {
+  std::string frames_file, acoustic_file, pressure_file, truth_file;
+  long long frames = -1, acoustic_rows = -1, pressure_rows = -1, still_rows = -1, truth_rows = -1;
+  bool has_truth_series = false;
+  int frames_line = 0, acoustic_line = 0, pressure_line = 0, truth_line = 0;
+};
+
+Declared declared(const CaseYamlRead& cy) {
+  const auto name_or = [](const std::optional<std::string>& f, const char* standard) {
+    return f && !f->empty() ? *f : std::string(standard);
+  };
+  const auto count_or = [](const std::optional<std::uint64_t>& n) { return n ? static_cast<long long>(*n) : -1LL; };
+  const CaseYaml& y = cy.yaml;
+  Declared d;
+  d.frames_file = name_or(y.camera.file, layout::kFramesCsv);
+  d.acoustic_file = name_or(y.acoustic.file, layout::kAcousticCsv);
+  d.pressure_file = name_or(y.pressure.file, layout::kPressureCsv);
+  d.truth_file = name_or(y.truth_series ? y.truth_series->file : std::nullopt, layout::kTruthCsv);
+  d.frames = count_or(y.camera.rows);
+  d.acoustic_rows = count_or(y.acoustic.rows);
+  d.pressure_rows = count_or(y.pressure.rows);
+  d.still_rows = count_or(y.still_rows);
+  d.truth_rows = y.truth_series ? count_or(y.truth_series->rows) : -1;
+  d.has_truth_series = cy.read && cy.has_truth_series;
+  d.frames_line = cy.camera_line;
+  d.acoustic_line = cy.acoustic_line;
+  d.pressure_line = cy.pressure_line;
+  d.truth_line = cy.truth_series_line;
+  return d;
+}
+
 }  // namespace
 
 CaseData load_case(const std::string& dataset_dir, const std::string& id, const SensorRig& rig,
@@ -323,19 +186,15 @@ CaseData load_case(const std::string& dataset_dir, const std::string& id, const 
     return data;
   }
   const std::string yaml_path = layout::join(dir, layout::kCaseYaml);
-  const auto cy = read_case_yaml(yaml_path, id, report);
-  CaseYaml c;
-  if (cy) {
-    c = *cy;
+  const CaseYamlRead cy = read_case_yaml(yaml_path, id);
+  for (const auto& p : cy.problems) report(p);
+  if (cy.read) {
     data.header_ok = true;
-    data.header = c.header;
+    data.header.id = id;
+    data.header.truth = cy.yaml.truth;
+    data.header.environment = YAML::Clone(cy.yaml.environment);
   }
-  // Fall back to the standard names when case.yaml is missing or lacks them, so the CSVs are
-  // still checked.
-  if (c.frames_file.empty()) c.frames_file = layout::kFramesCsv;
-  if (c.acoustic_file.empty()) c.acoustic_file = layout::kAcousticCsv;
-  if (c.pressure_file.empty()) c.pressure_file = layout::kPressureCsv;
-  if (c.truth_file.empty()) c.truth_file = layout::kTruthCsv;
+  const Declared c = declared(cy);
 
   // frames.csv
   {
@@ -462,7 +321,7 @@ CaseData load_case(const std::string& dataset_dir, const std::string& id, const 
         data.truth.push_back(row);
       });
       check_count(path, n, c.truth_rows, "rows", yaml_path, c.truth_line, report);
-    } else if (cy && fs::exists(path, ec)) {
+    } else if (cy.read && fs::exists(path, ec)) {
       report({path, 0, "present, but " + yaml_path + " has no truth_series section"});
     }
   }

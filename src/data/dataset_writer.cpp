@@ -8,6 +8,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "case_yaml.hpp"
 #include "layout.hpp"
 #include "trifuse/core/atomic_file.hpp"
 #include "trifuse/core/config.hpp"
@@ -133,35 +134,16 @@ class CaseWriter : public CaseSink {
 
  private:
   YAML::Node case_yaml() const {
-    YAML::Node n(YAML::NodeType::Map);
-    n["id"] = header_.id;
-    YAML::Node truth(YAML::NodeType::Map);
-    truth["x_m"] = config::detail::format_double(header_.truth.x_m);
-    truth["y_m"] = config::detail::format_double(header_.truth.y_m);
-    truth["heading_rad"] = config::detail::format_double(header_.truth.heading_rad);
-    truth["direction"] = std::string(to_code(header_.truth.direction));
-    n["truth"] = truth;
-    n["environment"] = header_.environment;
-    YAML::Node cam(YAML::NodeType::Map);
-    cam["index"] = layout::kFramesCsv;
-    cam["frames"] = frame_count_;
-    n["camera"] = cam;
-    YAML::Node ac(YAML::NodeType::Map);
-    ac["file"] = layout::kAcousticCsv;
-    ac["rows"] = range_count_;
-    n["acoustic"] = ac;
-    YAML::Node pr(YAML::NodeType::Map);
-    pr["file"] = layout::kPressureCsv;
-    pr["rows"] = pressure_count_;
-    pr["still_rows"] = still_count_;
-    n["pressure"] = pr;
-    if (truth_count_ > 0) {
-      YAML::Node ts(YAML::NodeType::Map);
-      ts["file"] = layout::kTruthCsv;
-      ts["rows"] = truth_count_;
-      n["truth_series"] = ts;
-    }
-    return n;
+    detail::CaseYaml c;
+    c.id = header_.id;
+    c.truth = header_.truth;
+    c.environment = header_.environment;
+    c.camera = {std::string(layout::kFramesCsv), static_cast<std::uint64_t>(frame_count_)};
+    c.acoustic = {std::string(layout::kAcousticCsv), static_cast<std::uint64_t>(range_count_)};
+    c.pressure = {std::string(layout::kPressureCsv), static_cast<std::uint64_t>(pressure_count_)};
+    c.still_rows = static_cast<std::uint64_t>(still_count_);
+    if (truth_count_ > 0) c.truth_series = detail::CaseStream{std::string(layout::kTruthCsv), static_cast<std::uint64_t>(truth_count_)};
+    return detail::case_yaml_node(c);
   }
 
   std::string where() const { return "case " + header_.id; }

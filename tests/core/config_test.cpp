@@ -1,5 +1,7 @@
 // Tests of the options machinery: defaults, unknown keys and wrong types rejected with their
 // key path and line, every problem listed at once, dotted overrides.
+#include <optional>
+
 #include <gtest/gtest.h>
 
 #include "trifuse/core/config.hpp"
@@ -127,6 +129,56 @@ TEST(Config, WrongTypeIsRejectedWithItsPath) {
   EXPECT_TRUE(any_contains(problems_of("inner: 5\n"), "inner: expected a mapping"));
   EXPECT_TRUE(any_contains(problems_of("mode: medium\n"), "mode: expected one of {fast, slow}, got 'medium'"));
   EXPECT_TRUE(any_contains(problems_of("count: 1.5\n"), "count: expected an integer"));
+}
+
+// A data file's schema: keys the file must give (config::Required) are reported when absent,
+// at the line of the mapping that lacks them, with their key path; the writer writes them all.
+struct Record {
+  std::string id;
+  double x_m = 0;
+  std::optional<std::uint64_t> rows;
+  Inner inner;
+  template <class V>
+  void fields(V& v) {
+    v("id", id, config::Required{"record id"});
+    v("x_m", x_m, config::Required{"position [m]"});
+    v("rows", rows, config::Required{"row count"});
+    v("inner", inner, config::Required{"nested section"});
+  }
+};
+
+std::vector<std::string> record_problems(const std::string& yaml, Record& r) {
+  std::vector<std::string> problems;
+  config::read_into(r, config::load_string(yaml, "rec.yaml"), "rec.yaml", "", problems);
+  return problems;
+}
+
+TEST(Config, RequiredKeysAreReportedMissingWithPathAndLine) {
+  Record r;
+  EXPECT_TRUE(record_problems("id: a\nx_m: 1.5\nrows: 3\ninner: {gain: 2}\n", r).empty());
+  EXPECT_EQ(r.id, "a");
+  EXPECT_EQ(r.rows, std::optional<std::uint64_t>(3));
+  EXPECT_DOUBLE_EQ(r.inner.gain, 2.0);
+  Record s;
+  const auto p = record_problems("id: a\ninner:\n  taps: [1]\n", s);
+  ASSERT_EQ(p.size(), 2u) << ::testing::PrintToString(p);
+  EXPECT_NE(p[0].find("rec.yaml:1:1: x_m: missing key"), std::string::npos) << p[0];
+  EXPECT_NE(p[1].find("rec.yaml:1:1: rows: missing key"), std::string::npos) << p[1];
+  EXPECT_FALSE(s.rows.has_value());
+  // Inner's own keys are not required: absent, they keep their defaults.
+  EXPECT_DOUBLE_EQ(s.inner.gain, 1.0);
+  // Null is not a value for a number, nor for a required optional; wrong types as usual.
+  Record t;
+  const auto q = record_problems("id: a\nx_m: ~\nrows: ~\ninner: 4\n", t);
+  ASSERT_EQ(q.size(), 3u) << ::testing::PrintToString(q);
+  EXPECT_NE(q[0].find("rec.yaml:2:6: x_m: expected a number, got null"), std::string::npos) << q[0];
+  EXPECT_NE(q[1].find("rec.yaml:3:7: rows: expected a value, got null"), std::string::npos) << q[1];
+  EXPECT_NE(q[2].find("rec.yaml:4:8: inner: expected a mapping"), std::string::npos) << q[2];
+  // Writing gives every key, the required ones included.
+  const YAML::Node w = config::to_yaml(r);
+  EXPECT_EQ(w["id"].as<std::string>(), "a");
+  EXPECT_EQ(w["rows"].as<int>(), 3);
+  EXPECT_TRUE(w["inner"].IsMap());
 }
 
 TEST(Config, EveryProblemIsListedAtOnce) {

@@ -149,7 +149,7 @@ TEST_F(DatasetCheckTest, CaseYamlMissingKey) {
   ASSERT_EQ(ps.size(), 1u) << all_text(ps);
   EXPECT_EQ(ps[0].file, path("cases/c0/case.yaml"));
   EXPECT_GT(ps[0].line, 0);
-  EXPECT_NE(ps[0].message.find("missing key 'truth.direction'"), std::string::npos) << all_text(ps);
+  EXPECT_NE(ps[0].message.find("truth.direction: missing key"), std::string::npos) << all_text(ps);
 }
 
 TEST_F(DatasetCheckTest, SensorIndexOutOfRange) {

@@ -10,7 +10,9 @@
 //
 // and the same list serves reading (config::load: defaults for absent keys, unknown keys and
 // wrong types rejected with the file, line and key path), writing (config::to_yaml), and
-// printing what was loaded (config::dump). Dotted overrides (`--set a.b=value`) are applied to
+// printing what was loaded (config::dump). A key a file must give (a data file's schema, not
+// an options struct with defaults) passes config::Required{doc} instead of the doc string; its
+// absence is reported like a wrong type. Dotted overrides (`--set a.b=value`) are applied to
 // the YAML tree before it is read, so they are validated like the file itself.
 #pragma once
 
@@ -39,6 +41,13 @@ template <class E>
 struct EnumNames;
 
 class Reader;
+
+/// The doc argument of a field that a file must give: `v("id", id, config::Required{"case id"})`.
+/// config::load reports an absent required key ("missing key", at the enclosing mapping's line);
+/// writing and printing treat it as any other field.
+struct Required {
+  const char* doc = nullptr;
+};
 
 namespace detail {
 template <class T, class = void>
@@ -101,6 +110,27 @@ class Reader {
     const YAML::Node& cnode = node_;
     const YAML::Node child = cnode[key];
     if (!child.IsDefined() || (child.IsNull() && !detail::is_optional<T>::value)) return;
+    read_value(child, join(key), value);
+  }
+
+  /// Reads key `key` into `value`; reports it missing when absent. Null is a value: it is read
+  /// as such (a null where a number belongs is a wrong type; a YAML::Node field takes it), except
+  /// that a required std::optional is given only by a value: it stays empty unless the key has
+  /// one that parses, so the caller can tell "read" from "reported".
+  template <class T>
+  void operator()(const char* key, T& value, Required) {
+    seen_.insert(key);
+    if (!node_.IsMap()) return;
+    const YAML::Node& cnode = node_;
+    const YAML::Node child = cnode[key];
+    if (!child.IsDefined()) {
+      problem(node_, join(key), "missing key");
+      return;
+    }
+    if (detail::is_optional<T>::value && child.IsNull()) {
+      problem(child, join(key), "expected a value, got null");
+      return;
+    }
     read_value(child, join(key), value);
   }
 
@@ -241,6 +271,10 @@ class Writer {
       }
     }
     node_[key] = encode(value);
+  }
+  template <class T>
+  void operator()(const char* key, const T& value, Required) {
+    (*this)(key, value);
   }
   const YAML::Node& node() const { return node_; }
 
