@@ -1,0 +1,37 @@
+# The longer CPU recipe (issue 7): the tri-modal network alone, 25 epochs of AdamW with a
+# one-cycle schedule at 112 px with light augmentation, under the paper's random split and unseen
+# locations. About 25-50 minutes of training per protocol on this 2-core machine (trifuse train
+# shows the epochs: `trifuse train configs/experiments/learned_long.yaml --protocol paper --out
+# out/train/long`); the trained checkpoints are cached in out/cache/fits.
+name: learned_long
+seed: 1
+datasets:
+  quick:
+    simulate: ../sim/quick.yaml
+protocols:
+  - type: paper
+    split: random
+  - type: unseen_locations
+conditions: [all, near, far, rows]
+estimators:
+  - type: learned_net
+    name: trimodal_net_long
+    model: ../models/trimodal.yaml
+    fit_cache_dir: out/cache/fits
+    train:
+      epochs: 25
+      batch_size: 64
+      optimizer: adamw
+      learning_rate: 0.002
+      weight_decay: 0.01
+      schedule: one_cycle
+      one_cycle_warmup: 0.25
+      validation: frames
+      validation_every: 10
+      seed: 1
+      augment:
+        brightness: 0.1
+        contrast: 0.1
+        image_noise_sd: 0.01
+        range_jitter_m: 0.005
+        pressure_noise_pa: 1.0
