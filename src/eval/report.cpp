@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "trifuse/core/build_info.hpp"
+#include "trifuse/eval/fusion_report.hpp"
 #include "trifuse/eval/seed_spread.hpp"
 
 namespace trifuse::eval {
@@ -177,6 +178,7 @@ std::string report_markdown(const ExperimentConfig& cfg, const BenchResult& r, c
   comparison(s, r);
   statistical_results(s, r);
   direction_tables(s, r);
+  s << fusion_vs_members_markdown(cfg, r);
   s << seed_spread_markdown(r, cfg.report);
   if (!figures.empty()) {
     s << "## Figures\n\n";

@@ -69,6 +69,16 @@ void split_validation(const SampleCache& cache, const TrainOptions& o, std::vect
   for (std::size_t i = 0; i < cache.size(); ++i) (out.count(location(i)) ? val : train).push_back(i);
 }
 
+// The options that change the trained network or its calibration (not where files go, nor how
+// many threads compute it): part of the fit cache's key.
+std::string result_options_yaml(const LearnedEstimatorOptions& o) {
+  YAML::Node n = config::to_yaml(o);
+  for (const char* k : {"checkpoint", "checkpoint_dir", "resume", "fit_cache_dir", "preprocess_workers", "model"}) n.remove(k);
+  n["train"].remove("threads");
+  n["train"].remove("loader_workers");
+  return config::dump(n);
+}
+
 }  // namespace
 
 std::vector<Problem> LearnedEstimatorOptions::validate() const {
@@ -158,8 +168,7 @@ void LearnedEstimator::fit(const LabelledSource& source) {
   const LearnedEstimatorOptions& o = m->options;
   const std::string content = source.content_key();
   const std::string data_key = content.empty() ? "" : hex_key(content + "\n" + m->pre->preprocessing_id());
-  const std::string fit_key =
-      data_key.empty() ? "" : hex_key(data_key + network_yaml(m->cfg) + recipe_yaml(o.train) + config::dump(config::to_yaml(o)));
+  const std::string fit_key = data_key.empty() ? "" : hex_key(data_key + network_yaml(m->cfg) + result_options_yaml(o));
   std::string ckpt;
   bool resume = o.resume;
   if (!o.checkpoint_dir.empty()) {

@@ -216,6 +216,9 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
       const NetworkBatch nb = to_network_batch(b, cfg_, cache.layout());
       const torch::Tensor target = torch::from_blob(b.target.data(), {static_cast<std::int64_t>(b.size), 3});
       const torch::Tensor loss = weighted_loss(net->forward(nb), target, opt_.lambda, opt_.smooth_l1_beta);
+      if (!std::isfinite(loss.item<double>()))
+        throw ModelError("training diverged: the loss is not finite in epoch " + std::to_string(epoch + 1) +
+                         " (lower train.learning_rate)");
       optimizer->zero_grad();
       loss.backward();
       optimizer->step();

@@ -34,6 +34,8 @@ YAML::Node estimator_node(const std::string& type) {
     node["model_set"].push_back("input.size_px=32");
     node["train"]["epochs"] = 1;
     node["train"]["batch_size"] = 8;
+    node["train"]["optimizer"] = "adamw";
+    node["train"]["learning_rate"] = 1e-3;
     node["train"]["threads"] = 1;
     node["preprocess_workers"] = 1;
   }

@@ -26,6 +26,8 @@ LearnedEstimatorOptions tiny_options() {
   o.model_set = {"input.size_px=32", "acoustic_features=heatmap_and_ranges"};
   o.train.epochs = 2;
   o.train.batch_size = 8;
+  o.train.optimizer = OptimizerKind::kAdamW;
+  o.train.learning_rate = 1e-3;
   o.train.threads = 1;
   o.train.validation_every = 4;
   o.preprocess_workers = 1;
@@ -56,7 +58,7 @@ TEST(LearnedEstimator, AWindowOfAnotherShapeIsAnInvalidEstimateNamingBoth) {
   LearnedEstimator e("net", tiny_options(), SensorRig::paper_default(), "");
   e.fit(testing::source(3, 8));
   Observation o = testing::observation(0, 0);
-  o.pressure->p_rel_pa = Eigen::MatrixXd::Zero(9, 20);
+  o.pressure->p_rel_pa = Eigen::MatrixXd::Random(9, 20) * 10.0;
   const Estimate est = e.estimate(o);
   EXPECT_FALSE(est.valid);
   EXPECT_NE(est.invalid_reason.find("64"), std::string::npos) << est.invalid_reason;
@@ -116,7 +118,8 @@ TEST(LearnedEstimator, ABrokenSensorIsAnInvalidEstimateNamingIt) {
 
   e.reset();
   const Observation o = testing::observation(5, 1);
-  EXPECT_TRUE(e.estimate(o).valid);
+  const Estimate first = e.estimate(o);
+  EXPECT_TRUE(first.valid) << first.invalid_reason;
   const Estimate again = e.estimate(o);
   EXPECT_FALSE(again.valid);
   EXPECT_NE(again.invalid_reason.find("frozen"), std::string::npos) << again.invalid_reason;

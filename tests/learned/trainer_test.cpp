@@ -112,6 +112,20 @@ TEST(Trainer, TheLossFallsOnALearnableTask) {
   EXPECT_LT(losses.back(), 0.5 * losses.front()) << "first " << losses.front() << ", last " << losses.back();
 }
 
+TEST(Trainer, ADivergingRunIsAnErrorNotANetwork) {
+  Fixture f;
+  TrainOptions o = tiny_recipe(3);
+  o.learning_rate = 1e6;
+  o.augment = {};
+  CheckpointMeta meta;
+  try {
+    Trainer(f.cfg, o, f.pre).run(f.cache, f.train, f.val, "", false, "data", {}, meta);
+    FAIL() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, OneCycleWarmsUpThenDecaysAndStepDropsEveryStepEpochs) {
   Fixture f;
   TrainOptions o = tiny_recipe(10);
