@@ -4,16 +4,11 @@
 #include <random>
 #include <vector>
 
+#include "trifuse/core/splitmix.hpp"
+
 namespace trifuse::learned {
 
 namespace {
-
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 double uniform_pm(std::mt19937_64& rng, double half_width) {
   return std::uniform_real_distribution<double>(-half_width, half_width)(rng);
@@ -78,7 +73,7 @@ void augment_batch(BatchBuffers& b, const SampleCache& cache, const SamplePrepro
   const SampleLayout& l = cache.layout();
   const double scale_pa = pre.config().input.pressure_scale_pa;
   for (std::size_t slot = 0; slot < b.size; ++slot) {
-    std::mt19937_64 rng(mix(seed ^ mix(b.indices[slot] + 1)));
+    std::mt19937_64 rng(splitmix64(seed ^ splitmix64(b.indices[slot] + 1)));
     if (l.rgb_bytes) augment_rgb(b.image.data() + slot * cache.image_floats(), l.size_px, o, rng);
     if (o.range_jitter_m > 0 && (l.heatmap_bytes || l.range_values))
       jitter_ranges(b, slot, b.indices[slot], cache, pre, o.range_jitter_m, rng);

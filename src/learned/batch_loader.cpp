@@ -6,20 +6,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "trifuse/core/splitmix.hpp"
 #include "trifuse/learned/sample_cache.hpp"
 
 namespace trifuse::learned {
-
-namespace {
-
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 struct BatchLoader::State {
   std::vector<std::size_t> order;
@@ -59,9 +49,9 @@ std::size_t BatchLoader::batches_per_epoch() const { return (subset_.size() + ba
 std::vector<std::size_t> BatchLoader::order(std::uint64_t epoch) const {
   std::vector<std::size_t> o = subset_;
   if (!shuffle_) return o;
-  std::uint64_t state = mix(mix(seed_) ^ mix(epoch + 1));
+  std::uint64_t state = splitmix64(splitmix64(seed_) ^ splitmix64(epoch + 1));
   for (std::size_t i = o.size(); i > 1; --i) {
-    state = mix(state);
+    state = splitmix64(state);
     // 53 random bits as a uniform in [0, 1), scaled to [0, i): bias below 2^-20 for any cache size.
     const double u = static_cast<double>(state >> 11) * 0x1.0p-53;
     const auto j = std::min(static_cast<std::size_t>(u * static_cast<double>(i)), i - 1);

@@ -3,17 +3,11 @@
 #include <cmath>
 #include <limits>
 
+#include "trifuse/core/splitmix.hpp"
+
 namespace trifuse::learned {
 
 namespace {
-
-/// SplitMix64 finalizer: a well-mixed 64-bit value of its input.
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 /// A uniform in (0, 1) from 53 bits of `bits`.
 double unit_open(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53; }
@@ -59,15 +53,15 @@ std::vector<RangerStatistics> CaseRangeStatistics::finish(double min_valid_fract
 Eigen::VectorXd GaussianRangeSampler::sample(const std::vector<RangerStatistics>& stats, std::uint64_t case_key,
                                              std::uint64_t sample_index) const {
   Eigen::VectorXd r(static_cast<Eigen::Index>(stats.size()));
-  const std::uint64_t base = mix(mix(mix(seed_) ^ case_key) ^ sample_index);
+  const std::uint64_t base = splitmix64(splitmix64(splitmix64(seed_) ^ case_key) ^ sample_index);
   for (std::size_t j = 0; j < stats.size(); ++j) {
     const auto& s = stats[j];
     if (!s.sees_target) {
       r[static_cast<Eigen::Index>(j)] = std::numeric_limits<double>::quiet_NaN();
       continue;
     }
-    const std::uint64_t a = mix(base ^ (2 * j + 1));
-    const std::uint64_t b = mix(base ^ (2 * j + 2) ^ 0x5bd1e995ULL);
+    const std::uint64_t a = splitmix64(base ^ (2 * j + 1));
+    const std::uint64_t b = splitmix64(base ^ (2 * j + 2) ^ 0x5bd1e995ULL);
     r[static_cast<Eigen::Index>(j)] = s.mean_m + s.sigma_m * standard_normal(a, b);
   }
   return r;

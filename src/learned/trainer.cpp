@@ -13,6 +13,7 @@
 #include <torch/torch.h>
 
 #include "learned/augmentation.hpp"
+#include "trifuse/core/splitmix.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
 
@@ -22,13 +23,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-std::uint64_t epoch_seed(std::uint64_t seed, int epoch) { return mix(mix(seed) ^ mix(static_cast<std::uint64_t>(epoch) + 7)); }
+std::uint64_t epoch_seed(std::uint64_t seed, int epoch) { return splitmix64(splitmix64(seed) ^ splitmix64(static_cast<std::uint64_t>(epoch) + 7)); }
 
 torch::Tensor weighted_loss(const torch::Tensor& pred, const torch::Tensor& target, const std::vector<double>& lambda,
                             double beta) {
