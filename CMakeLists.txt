@@ -27,6 +27,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(TrifuseLayer)
+include(Sanitizers)
 
 # --- dependencies (all from Debian) ------------------------------------------
 find_package(Threads REQUIRED)
@@ -74,8 +75,10 @@ add_custom_target(trifuse_build_info
   COMMENT "" VERBATIM)
 
 # --- layers: one library per folder, exported as trifuse::<layer> -------------
+# spdlog (private): Estimator::estimate logs an estimator's internal errors at warn.
 trifuse_add_layer(core
-  PUBLIC_DEPS Eigen3::Eigen opencv_core ${TRIFUSE_YAML_TARGET} Threads::Threads)
+  PUBLIC_DEPS Eigen3::Eigen opencv_core ${TRIFUSE_YAML_TARGET} Threads::Threads
+  PRIVATE_DEPS spdlog::spdlog)
 target_include_directories(trifuse_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 add_dependencies(trifuse_core trifuse_build_info)
@@ -135,6 +138,9 @@ if(BUILD_TESTING)
 endif()
 if(TRIFUSE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(TRIFUSE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # --- install: headers, libraries, the trifuse command, a package config --------
