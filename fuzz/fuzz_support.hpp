@@ -1,5 +1,5 @@
 // Shared pieces of the libFuzzer targets (scripts/fuzz.sh): a scratch copy of the fixture
-// dataset (fuzz/fixture: one sound case, c0), writing the fuzzed bytes into one of its files,
+// dataset (tests/data/fixture: one sound case, c0, cut from the quick dataset), writing the fuzzed bytes into one of its files,
 // and the check that every error a reader throws names the file it is about.
 #pragma once
 
@@ -19,7 +19,7 @@ namespace trifuse::fuzz {
 
 namespace fs = std::filesystem;
 
-/// A private copy of fuzz/fixture under /dev/shm (or $TMPDIR), made once per process.
+/// A private copy of tests/data/fixture under /dev/shm (or $TMPDIR), made once per process.
 inline const std::string& scratch_dataset() {
   static const std::string dir = [] {
     const fs::path base = fs::exists("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
