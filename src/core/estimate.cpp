@@ -13,9 +13,22 @@ bool is_finite_spd(const Eigen::Matrix2d& C) {
   return C(0, 0) > 0 && C.determinant() > 0;  // Sylvester's criterion for 2x2
 }
 
-Estimate Estimate::invalid(std::string reason) {
+const char* to_string(InvalidReason r) {
+  switch (r) {
+    case InvalidReason::kNone: return "none";
+    case InvalidReason::kMissingModality: return "missing_modality";
+    case InvalidReason::kBadInput: return "bad_input";
+    case InvalidReason::kNotDetected: return "not_detected";
+    case InvalidReason::kNotReady: return "not_ready";
+    case InvalidReason::kInternalError: return "internal_error";
+  }
+  return "unknown";
+}
+
+Estimate Estimate::invalid(std::string reason, InvalidReason code) {
   Estimate e;
   e.valid = false;
+  e.reason = code == InvalidReason::kNone ? InvalidReason::kNotDetected : code;
   e.invalid_reason = std::move(reason);
   return e;
 }

@@ -67,10 +67,6 @@ void direction_metrics(ResultRow& r, const std::vector<const Prediction*>& valid
   }
 }
 
-bool is_internal_error(const Estimate& e) {
-  return !e.valid && e.invalid_reason.rfind("estimator failed", 0) == 0;
-}
-
 }  // namespace
 
 double mahalanobis2(const Estimate& e, const GroundTruth& truth) {
@@ -95,7 +91,7 @@ ResultRow compute_result(const std::string& estimator, const std::string& protoc
   std::size_t covered = 0, crlb_n = 0;
   for (const Prediction* p : rows) {
     lat.push_back(p->estimate.timings.total_ms);
-    if (is_internal_error(p->estimate)) ++r.internal_errors;
+    if (p->estimate.internal_error()) ++r.internal_errors;
     if (!p->estimate.valid) continue;
     valid.push_back(p);
     const Eigen::Vector2d err = p->estimate.position_world_m - Eigen::Vector2d(p->truth.x_m, p->truth.y_m);

@@ -72,14 +72,14 @@ Estimate CovarianceWeightedFusion::estimate_impl(const Observation& obs) {
   std::vector<std::size_t> item_member;
   for (std::size_t i = 0; i < members().size(); ++i) {
     Estimate e = members()[i].estimate(obs);
-    if (e.valid && !is_finite_spd(e.covariance_m2)) e = Estimate::invalid("covariance is not finite SPD");
+    if (e.valid && !is_finite_spd(e.covariance_m2)) e = Estimate::invalid("covariance is not finite SPD", InvalidReason::kInternalError);
     if (e.valid) {
       items.push_back({e.position_world_m, e.covariance_m2});
       item_member.push_back(i);
     }
     all.emplace_back(members()[i].name(), std::move(e));
   }
-  if (items.empty()) return Estimate::invalid("no member is valid (" + invalid_reasons(all) + ")");
+  if (items.empty()) return Estimate::invalid("no member is valid (" + invalid_reasons(all) + ")", combined_reason(all));
   const auto keep = gate_members(items, options_.gate_chi2);
   std::vector<WeightedPosition> kept;
   std::vector<std::array<double, 3>> dirs;

@@ -28,7 +28,7 @@ Estimate GatedFusion::estimate_impl(const Observation& obs) {
     Estimator& m = members()[i];
     Estimate e = m.estimate(obs);
     if (e.valid && options_.require_covariance && !is_finite_spd(e.covariance_m2)) {
-      e = Estimate::invalid("covariance is not finite SPD");
+      e = Estimate::invalid("covariance is not finite SPD", InvalidReason::kInternalError);
     }
     if (e.valid) {
       e.timings.stages_ms.emplace_back(m.name(), e.timings.total_ms);
@@ -36,7 +36,7 @@ Estimate GatedFusion::estimate_impl(const Observation& obs) {
     }
     tried.emplace_back(m.name(), std::move(e));
   }
-  return Estimate::invalid("no member is valid (" + invalid_reasons(tried) + ")");
+  return Estimate::invalid("no member is valid (" + invalid_reasons(tried) + ")", combined_reason(tried));
 }
 
 void register_gated_fusion(EstimatorRegistry& registry) {

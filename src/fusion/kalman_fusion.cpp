@@ -93,10 +93,10 @@ Estimate KalmanFusion::output(const Estimate& m) const {
 }
 
 Estimate KalmanFusion::estimate_impl(const Observation& obs) {
-  if (!std::isfinite(obs.t_s)) return Estimate::invalid("observation time is not finite");
+  if (!std::isfinite(obs.t_s)) return Estimate::invalid("observation time is not finite", InvalidReason::kBadInput);
   if (started_ && obs.t_s < last_t_s_) {
     reset();
-    return Estimate::invalid("observation time went backwards; the filter restarts");
+    return Estimate::invalid("observation time went backwards; the filter restarts", InvalidReason::kBadInput);
   }
   started_ = true;
   last_t_s_ = obs.t_s;
@@ -110,11 +110,13 @@ Estimate KalmanFusion::estimate_impl(const Observation& obs) {
   const bool usable = m.valid && is_finite_spd(m.covariance_m2) && m.position_world_m.allFinite();
   if (usable) accept(obs, m);
   if (!filter_.initialized())
-    return Estimate::invalid("no valid measurement yet (" + member().name() + ": " + m.invalid_reason + ")");
+    return Estimate::invalid("no valid measurement yet (" + member().name() + ": " + m.invalid_reason + ")",
+                             m.internal_error() ? InvalidReason::kInternalError : InvalidReason::kNotReady);
   if (obs.t_s > valid_until_s_ + 1e-9) {
     return Estimate::invalid("timeout: no accepted update for " + format_number(obs.t_s - (valid_until_s_)) +
                              " s past the modality timeout (" + member().name() + ": " +
-                             (m.valid ? std::string("gated out") : m.invalid_reason) + ")");
+                             (m.valid ? std::string("gated out") : m.invalid_reason) + ")",
+                             m.internal_error() ? InvalidReason::kInternalError : InvalidReason::kNotReady);
   }
   Estimate e = output(m);
   e.timings.stages_ms.emplace_back(member().name(), m.timings.total_ms);

@@ -61,6 +61,16 @@ std::string invalid_reasons(const std::vector<std::pair<std::string, Estimate>>&
   return s;
 }
 
+InvalidReason combined_reason(const std::vector<std::pair<std::string, Estimate>>& results) {
+  static const InvalidReason kGravest[] = {InvalidReason::kInternalError, InvalidReason::kBadInput,
+                                           InvalidReason::kNotDetected, InvalidReason::kNotReady,
+                                           InvalidReason::kMissingModality};
+  for (InvalidReason code : kGravest)
+    for (const auto& [name, e] : results)
+      if (!e.valid && e.reason == code) return code;
+  return InvalidReason::kNotDetected;
+}
+
 std::array<double, 3> combine_direction(const std::vector<std::array<double, 3>>& probs) {
   std::array<double, 3> p = {1.0, 1.0, 1.0};
   for (const auto& q : probs)

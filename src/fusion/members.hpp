@@ -40,6 +40,10 @@ class Members {
 
 /// A one-line summary of why each invalid member was invalid: "a: no echo; b: no wake".
 std::string invalid_reasons(const std::vector<std::pair<std::string, Estimate>>& results);
+/// The code of a fusion none of whose members is valid: the gravest of the members' codes
+/// (internal error, then bad input, not detected, not ready, missing modality), so that a
+/// member's bug is never hidden behind the others' silence.
+InvalidReason combined_reason(const std::vector<std::pair<std::string, Estimate>>& results);
 
 /// Product of direction distributions (independent evidence), renormalized; uniform when empty.
 std::array<double, 3> combine_direction(const std::vector<std::array<double, 3>>& probs);

@@ -55,6 +55,7 @@ std::optional<std::string> AcousticEchoModel::classify(const RangeReadings& in, 
   for (Eigen::Index i = 0; i < n; ++i) {
     const double r = in.range_m[i];
     if (std::isinf(r)) return "ranger " + std::to_string(i) + " reads an infinite range";
+    if (r < 0) return "ranger " + std::to_string(i) + " reads a negative range";
     const double age = in.age_s.size() == n ? in.age_s[i] : 0.0;
     if (std::isinf(age) || age < 0) return "ranger " + std::to_string(i) + " has an invalid reading age";
     if (std::isnan(r)) continue;

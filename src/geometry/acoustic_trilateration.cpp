@@ -119,7 +119,7 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
   const AcousticEchoModel& model = state_->model;
   const AcousticCalibration& cal = state_->calibration;
   std::vector<EchoClass> classes;
-  if (auto why = model.classify(*obs.ranges, classes)) return Estimate::invalid(*why);
+  if (auto why = model.classify(*obs.ranges, classes)) return Estimate::invalid(*why, InvalidReason::kBadInput);
   const Eigen::VectorXd& ranges = obs.ranges->range_m;
   const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
   if (candidates < 2)

@@ -121,9 +121,9 @@ StereoTriangulation::StereoTriangulation(const StereoTriangulation& o)
 std::unique_ptr<Estimator> StereoTriangulation::clone() const { return std::make_unique<StereoTriangulation>(*this); }
 
 Estimate StereoTriangulation::estimate_impl(const Observation& obs) {
-  if (!obs.stereo) return Estimate::invalid("no stereo pair");
+  if (!obs.stereo) return Estimate::invalid("no stereo pair", InvalidReason::kMissingModality);
   const std::string bad = check_stereo_images(*obs.stereo, rig_.camera.intrinsics);
-  if (!bad.empty()) return Estimate::invalid(bad);
+  if (!bad.empty()) return Estimate::invalid(bad, InvalidReason::kBadInput);
   PipelineResult r = pipeline_->run(*obs.stereo);
   if (!r.cluster) return Estimate::invalid(r.reason);
   Estimate e = estimate_from_cluster(*r.cluster, calibration_);

@@ -144,7 +144,7 @@ Estimate WakeFitEstimator::estimate_impl(const Observation& obs) {
   const auto t0 = std::chrono::steady_clock::now();
   wake::WindowFeatures f;
   const std::string why = wake::window_features(*obs.pressure, geometry_->ports.size(), options_, f);
-  if (!why.empty()) return Estimate::invalid(why);
+  if (!why.empty()) return Estimate::invalid(why, InvalidReason::kBadInput);
   const double stat = wake::detection_statistic(f, options_.noise);
   const double threshold = detection_threshold();
   if (!(stat >= threshold)) {

@@ -87,7 +87,19 @@ TEST(Estimator, MissingModalityGivesAnInvalidEstimateWithTheReason) {
   const Estimate e = est.estimate(Observation{});
   EXPECT_FALSE(e.valid);
   EXPECT_EQ(e.invalid_reason, "missing modality: acoustic");
+  EXPECT_EQ(e.reason, InvalidReason::kMissingModality);
   EXPECT_GE(e.timings.total_ms, 0.0);
+}
+
+TEST(Estimator, ANonFiniteTimeIsBadInput) {
+  const SensorRig rig = SensorRig::paper_default();
+  RangeCentroid est("rc", {}, rig);
+  Observation o = with_ranges({NAN, 1.0, 1.0, NAN});
+  o.t_s = NAN;
+  const Estimate e = est.estimate(o);
+  EXPECT_FALSE(e.valid);
+  EXPECT_EQ(e.reason, InvalidReason::kBadInput);
+  EXPECT_EQ(e.invalid_reason, "observation time is not finite");
 }
 
 TEST(Estimator, ThrowingImplementationBecomesInvalidNotACrash) {
@@ -95,6 +107,22 @@ TEST(Estimator, ThrowingImplementationBecomesInvalidNotACrash) {
   const Estimate e = t.estimate(Observation{});
   EXPECT_FALSE(e.valid);
   EXPECT_NE(e.invalid_reason.find("boom"), std::string::npos);
+  EXPECT_EQ(e.reason, InvalidReason::kInternalError);
+  EXPECT_TRUE(e.internal_error());
+}
+
+TEST(Estimator, InvalidDefaultsToNotDetectedAndValidCarriesNoCode) {
+  EXPECT_EQ(Estimate::invalid("no echo").reason, InvalidReason::kNotDetected);
+  EXPECT_EQ(Estimate::invalid("NaN", InvalidReason::kBadInput).reason, InvalidReason::kBadInput);
+  EXPECT_FALSE(Estimate::invalid("no echo").internal_error());
+  const SensorRig rig = SensorRig::paper_default();
+  RangeCentroid est("rc", {}, rig);
+  const Estimate e = est.estimate(with_ranges({NAN, 1.0, 1.0, NAN}));
+  ASSERT_TRUE(e.valid);
+  EXPECT_EQ(e.reason, InvalidReason::kNone);
+  const Estimate none = est.estimate(with_ranges({NAN, NAN, NAN, NAN}));
+  EXPECT_EQ(none.reason, InvalidReason::kNotDetected);
+  EXPECT_STREQ(to_string(InvalidReason::kInternalError), "internal_error");
 }
 
 TEST(Estimator, EstimatesFromData) {

@@ -54,6 +54,19 @@ TEST(Metrics, ErrorsValidityAndCoverageByHand) {
   EXPECT_FALSE(r.crlb_m.has_value());
 }
 
+TEST(Metrics, InternalErrorsAreCountedFromTheReasonCode) {
+  auto bug = make(1.0, 1.0, Direction::kLeft, false, 0, 0, 0);
+  bug.estimate = Estimate::invalid("estimator failed: vector::at", InvalidReason::kInternalError);
+  auto dead = make(1.0, 1.0, Direction::kLeft, false, 0, 0, 0);
+  // A reason that reads like a failure but carries a sensor's code is not an internal error.
+  dead.estimate = Estimate::invalid("estimator failed to hear an echo", InvalidReason::kBadInput);
+  auto unseen = make(1.0, 1.0, Direction::kLeft, false, 0, 0, 0);
+  const std::vector<const Prediction*> rows = {&bug, &dead, &unseen, &bug};
+  const ResultRow r = compute_result("e", "paper", "all", rows, false);
+  EXPECT_EQ(r.internal_errors, 2u);
+  EXPECT_EQ(r.n_valid, 0u);
+}
+
 TEST(Metrics, CrlbRatioComparesLikeWithLike) {
   auto a = make(1.0, 2.0, Direction::kStraight, true, 1.03, 2.0, 0.5);
   a.crlb_m = 0.02;

@@ -24,11 +24,32 @@ struct EstimateTimings {
   std::vector<std::pair<std::string, double>> stages_ms;   ///< optional breakdown, in order
 };
 
-/// The leader's state as one estimator sees it. When `valid` is false, `invalid_reason` says why
-/// (a missing modality, no target in view, a solver that did not converge) and the numbers are
-/// meaningless.
+/// Why an estimate is invalid, for code to act on (the human-readable `Estimate::invalid_reason`
+/// says the same for people). A dead or broken sensor and a bug in the estimator must never look
+/// alike: only kInternalError means the estimator itself failed.
+enum class InvalidReason {
+  kNone,             ///< the estimate is valid
+  kMissingModality,  ///< a modality the estimator requires is absent (the base class checks)
+  kBadInput,         ///< a modality is present but unusable: NaN or infinite values where the
+                     ///< format has none, wrong image size or type, sensor counts that do not
+                     ///< match the rig, a non-finite time, a stuck or saturated sensor
+  kNotDetected,      ///< the input is sound, but the leader was not found or could not be fitted
+                     ///< (no echo, no wake, no target cluster, a degenerate fit); the default
+  kNotReady,         ///< a temporal estimator has no usable state yet: no track, a timeout, or a
+                     ///< restart after the observation time went backwards
+  kInternalError,    ///< estimate_impl threw: a bug, logged at warn, counted as internal_errors
+                     ///< in metrics.json, and a failure of the estimator contract test
+};
+
+/// "none", "missing_modality", "bad_input", "not_detected", "not_ready", "internal_error".
+const char* to_string(InvalidReason r);
+
+/// The leader's state as one estimator sees it. When `valid` is false, `reason` says why in a
+/// code and `invalid_reason` in words (a missing modality, no target in view, a solver that did
+/// not converge), and the numbers are meaningless.
 struct Estimate {
   bool valid = false;
+  InvalidReason reason = InvalidReason::kNone;  ///< kNone exactly when valid
   std::string invalid_reason;
 
   Eigen::Vector2d position_world_m = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -40,8 +61,10 @@ struct Estimate {
   std::optional<double> heading_rad;  ///< leader heading, from +y toward -x (counter-clockwise), when known
   EstimateTimings timings;
 
-  /// An invalid estimate with its reason.
-  static Estimate invalid(std::string reason);
+  /// An invalid estimate with its reason in words and as a code (by default: not detected).
+  static Estimate invalid(std::string reason, InvalidReason code = InvalidReason::kNotDetected);
+  /// True when the estimator itself failed (reason is kInternalError).
+  bool internal_error() const { return !valid && reason == InvalidReason::kInternalError; }
   /// The most probable direction class.
   Direction direction() const;
   /// Normalized coordinates of the paper: x / 2 m, y / 4 m.

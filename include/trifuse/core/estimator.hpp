@@ -14,10 +14,26 @@ namespace trifuse {
 
 /// Base class of every estimator.
 ///
-/// The base class owns the contract: estimate() checks that the required modalities are
-/// present, calls estimate_impl(), turns any exception into an invalid estimate with the reason,
-/// and fills the timing. Concrete estimators implement estimate_impl() and may assume their
-/// required modalities are present (a part may still be degraded: NaN ranges, a black image).
+/// The base class owns the contract: estimate() checks that the observation time is finite and
+/// the required modalities are present, calls estimate_impl(), turns any exception into an
+/// invalid estimate coded InvalidReason::kInternalError (and logs it at warn: it is a bug, never
+/// a sensor fault), and fills the timing. Concrete estimators implement estimate_impl() and may
+/// assume a finite time and their required modalities present; a part may still be degraded
+/// (NaN ranges, a black image: kNotDetected at most) or broken (infinite values, wrong image
+/// size or type, sensor counts that do not match the rig: kBadInput), and estimate_impl must
+/// say so with Estimate::invalid(reason, code) rather than throw.
+///
+/// Time. A stateless estimator (every geometric one) judges each observation on its own: the
+/// order of calls, and a time that goes backwards, change nothing. A stateful one (the Kalman
+/// fusion) requires non-decreasing times within a sequence: an observation earlier than the
+/// last gives an invalid estimate coded kBadInput, and the estimator restarts as after reset(),
+/// so the next observation begins a new track. Equal times are allowed.
+///
+/// Threads. An instance is not thread-safe: estimate(), fit() and reset() may change it (caches,
+/// filters), so one thread uses one instance at a time. Instances share nothing mutable, so
+/// clone()d copies may run concurrently, each on its own thread, and give the same estimates as
+/// the original would in sequence (tests/eval/estimator_threads_test.cpp checks every
+/// registered type).
 class Estimator {
  public:
   virtual ~Estimator() = default;
@@ -28,7 +44,7 @@ class Estimator {
   virtual Modalities required() const = 0;
 
   /// Estimates the leader's state. Never throws: a missing or broken sensor gives an invalid
-  /// estimate with a reason.
+  /// estimate with a reason and its code.
   Estimate estimate(const Observation& obs);
 
   /// Learns or calibrates from training data; the default does nothing.

@@ -42,7 +42,7 @@ struct ResultRow {
   double latency_p95_ms = std::numeric_limits<double>::quiet_NaN();
   std::optional<double> crlb_m;          ///< range-only estimators only
   std::optional<double> rmse_over_crlb;
-  std::size_t internal_errors = 0;       ///< invalid estimates whose reason says the estimator failed
+  std::size_t internal_errors = 0;       ///< invalid estimates with InvalidReason::kInternalError
 };
 
 /// Computes the row for the predictions `rows` (already filtered to one estimator, protocol
