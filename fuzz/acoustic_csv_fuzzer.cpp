@@ -1,6 +1,7 @@
-// Fuzz target: acoustic.csv of a dataset case, through check_dataset and CaseReader (scripts/fuzz.sh).
-#include "case_file_fuzz.hpp"
+// libFuzzer entry of the acoustic_csv target (fuzz/fuzz_targets.hpp says what it reads and checks).
+#include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return trifuse::fuzz::fuzz_case_file("acoustic.csv", std::string(reinterpret_cast<const char*>(data), size), true);
+  trifuse::fuzz::targets().at("acoustic_csv")(std::string(reinterpret_cast<const char*>(data), size));
+  return 0;
 }

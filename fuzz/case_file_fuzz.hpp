@@ -62,10 +62,7 @@ inline void exercise_case(const std::string& dataset) {
   data::CheckOptions check;
   check.decode_images = false;
   for (const auto& p : data::check_dataset(dataset, check))
-    if (p.file.empty()) {
-      std::fprintf(stderr, "a problem names no file: %s\n", p.to_string().c_str());
-      std::abort();
-    }
+    if (p.file.empty()) finding("a problem names no file: " + p.to_string());
   static const SensorRig rig = data::DatasetReader(fixture_path("")).header().rig;
   try {
     const data::CaseReader reader(dataset, "c0", rig);
@@ -88,11 +85,10 @@ inline void exercise_case(const std::string& dataset) {
 inline int fuzz_case_file(const std::string& file, const std::string& bytes, bool fit_counts) {
   const std::string dataset = scratch_dataset();
   const std::string dir = dataset + "/cases/c0";
+  const RestoreOnExit restore({"cases/c0/" + file, "cases/c0/case.yaml"});
   write_bytes(dir + "/" + file, bytes);
   if (fit_counts) write_bytes(dir + "/case.yaml", case_yaml_for(dir));
   exercise_case(dataset);
-  restore("cases/c0/" + file);
-  restore("cases/c0/case.yaml");
   return 0;
 }
 

@@ -1,6 +1,7 @@
-// Fuzz target: case.yaml of a dataset case, through check_dataset and CaseReader (scripts/fuzz.sh).
-#include "case_file_fuzz.hpp"
+// libFuzzer entry of the case_yaml target (fuzz/fuzz_targets.hpp says what it reads and checks).
+#include "fuzz_targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return trifuse::fuzz::fuzz_case_file("case.yaml", std::string(reinterpret_cast<const char*>(data), size), false);
+  trifuse::fuzz::targets().at("case_yaml")(std::string(reinterpret_cast<const char*>(data), size));
+  return 0;
 }

@@ -3,8 +3,9 @@
 # SECONDS (default 60), one process at a time at low priority. A target that crashes is started
 # again until its time is spent, so every crash input of the run is kept, in
 # build-fuzz/artifacts/<target>/. Prints, and writes to build-fuzz/fuzz-summary.tsv, the
-# executions and crash inputs per target. Copy a crash input into tests/data/fuzz_regressions/
-# <target>/ once fixed: tests/data/fuzz_regression_test.cpp replays them all.
+# executions and crash inputs per target. Once fixed, copy a crash input of <name>_fuzzer into
+# tests/data/fuzz_regressions/<name>/: tests/data/fuzz_regression_test.cpp replays them all on
+# the normal build.
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]      e.g. scripts/fuzz.sh 600 rig_fuzzer
 set -euo pipefail
@@ -35,6 +36,10 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$artifacts" "$logs"
   cp -n "$root/fuzz/corpus/$t/"* "$corpus/" 2>/dev/null || true
   dict=()
+  case "$t" in
+    *_csv_fuzzer) dict=(-dict="$root/fuzz/csv_tokens.dict") ;;
+    *) dict=(-dict="$root/fuzz/yaml_tokens.dict") ;;
+  esac
   [ -f "$root/fuzz/$t.dict" ] && dict=(-dict="$root/fuzz/$t.dict")
   left=$seconds
   runs=0

@@ -2,7 +2,11 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 trifuse_add_test_suite(core DEPS trifuse::core)
-trifuse_add_test_suite(data NEEDS_CLI DEPS trifuse::data trifuse::core opencv_imgcodecs)
+# The data tests replay the fuzz targets' findings (fuzz/fuzz_targets.hpp), which read sim configs too.
+trifuse_add_test_suite(data NEEDS_CLI DEPS trifuse::data trifuse::sim trifuse::core opencv_imgcodecs)
+if(TARGET trifuse_data_tests)
+  target_include_directories(trifuse_data_tests PRIVATE "${PROJECT_SOURCE_DIR}")
+endif()
 trifuse_add_test_suite(sim NEEDS_CLI DEPS trifuse::eval trifuse::sim trifuse::data trifuse::core opencv_imgproc opencv_imgcodecs)
 if(TRIFUSE_BUILD_GEOMETRY)
   # Geometry tests may include the layer's private headers (cost functors) from src/.

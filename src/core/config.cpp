@@ -208,6 +208,15 @@ bool is_index(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
 }
 
+// The value of an index path part (is_index), or nullopt when it does not fit a size_t (an
+// index that large is out of range of every sequence).
+std::optional<std::size_t> index_value(const std::string& s) {
+  std::size_t v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
 }  // namespace
 
 void apply_override(YAML::Node& root, const std::string& assignment) {
@@ -230,7 +239,8 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     if (cur.IsSequence()) {
       if (!is_index(p))
         throw ConfigError({"--set " + assignment + ": '" + walked + "' is a sequence; '" + p + "' is not an index"});
-      const std::size_t idx = std::stoul(p);
+      const auto idx_value = index_value(p);
+      const std::size_t idx = idx_value.value_or(cur.size());
       if (idx >= cur.size())
         throw ConfigError({"--set " + assignment + ": index " + p + " out of range for '" + walked + "' (size " +
                            std::to_string(cur.size()) + ")"});
@@ -275,7 +285,7 @@ YAML::Node find(const YAML::Node& root, const std::string& path) {
   for (const auto& p : split_path(path)) {
     if (!cur.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
     if (cur.IsSequence() && is_index(p)) {
-      const std::size_t idx = std::stoul(p);
+      const std::size_t idx = index_value(p).value_or(cur.size());
       if (idx >= cur.size()) return YAML::Node(YAML::NodeType::Undefined);
       YAML::Node next = cur[idx];
       cur.reset(next);

@@ -176,6 +176,10 @@ TEST(Config, MalformedOverridesAreRejected) {
   EXPECT_THROW(config::apply_override(root, "count.sub=3"), ConfigError);     // walks through a scalar
   EXPECT_THROW(config::apply_override(root, "stages[4].gain=3"), ConfigError);  // out of range
   EXPECT_THROW(config::apply_override(root, "stages.x.gain=3"), ConfigError);   // not an index
+  // An index beyond size_t is out of range like any other (it threw std::out_of_range).
+  EXPECT_THROW(config::apply_override(root, "stages[99999999999999999999].gain=3"), ConfigError);
+  EXPECT_THROW(config::apply_override(root, "stages.99999999999999999999=3"), ConfigError);
+  EXPECT_FALSE(config::find(root, "stages[99999999999999999999].gain").IsDefined());
   try {
     config::apply_overrides(root, {"a", "b"});
     FAIL();
