@@ -12,7 +12,22 @@ std::string DatasetHeader::default_created_by() {
 }
 
 DatasetHeader DatasetHeader::from_yaml(const YAML::Node& node, const std::string& source) {
-  return config::load<DatasetHeader>(node, source);
+  // The writer writes every key, so a missing one means a truncated or broken file; the loader
+  // alone would take its default (a paper rig, no cases) without a word.
+  std::vector<std::string> problems;
+  if (node.IsMap()) {
+    const YAML::Node& cnode = node;
+    for (const char* key : {"format", "rig", "images", "cases"})
+      if (!cnode[key].IsDefined())
+        problems.push_back(source + ": " + key + ": missing (every dataset.yaml has it: is the file truncated?)");
+  }
+  try {
+    DatasetHeader h = config::load<DatasetHeader>(node, source);
+    if (problems.empty()) return h;
+  } catch (const ConfigError& e) {
+    problems.insert(problems.end(), e.problems().begin(), e.problems().end());
+  }
+  throw ConfigError(problems);
 }
 
 YAML::Node DatasetHeader::to_yaml() const { return config::to_yaml(*this); }

@@ -3,6 +3,7 @@
 #include "trifuse/data/dataset_check.hpp"
 
 #include "data/test_dataset.hpp"
+#include "trifuse/data/dataset_reader.hpp"
 #include "trifuse/core/error.hpp"
 
 namespace trifuse::data {
@@ -65,6 +66,23 @@ TEST_F(DatasetCheckTest, MalformedDatasetYamlNamesLine) {
   EXPECT_EQ(ps[0].file, path("dataset.yaml"));
   EXPECT_GT(ps[0].line, 1);
   EXPECT_NE(ps[0].message.find("seed"), std::string::npos);
+}
+
+// A dataset.yaml cut before its `cases` read as a sound dataset of no cases (the loader took
+// the defaults of the missing keys).
+TEST_F(DatasetCheckTest, TruncatedDatasetYamlIsNotASoundEmptyDataset) {
+  auto lines = read_lines(path("dataset.yaml"));
+  std::size_t cut = 0;
+  while (cut < lines.size() && lines[cut].rfind("rig:", 0) != 0) ++cut;
+  ASSERT_LT(cut + 5, lines.size());
+  lines.resize(cut + 5);  // a few lines into the rig
+  write_lines(path("dataset.yaml"), lines);
+  const auto ps = check();
+  ASSERT_FALSE(ps.empty());
+  EXPECT_EQ(ps[0].file, path("dataset.yaml")) << all_text(ps);
+  EXPECT_NE(all_text(ps).find("cases: missing"), std::string::npos) << all_text(ps);
+  EXPECT_NE(all_text(ps).find("truncated"), std::string::npos) << all_text(ps);
+  EXPECT_THROW(DatasetReader{tmp_.str()}, ConfigError);
 }
 
 TEST_F(DatasetCheckTest, MissingCaseDirectory) {

@@ -1,0 +1,8 @@
+name: bad
+datasets:
+  quick:
+    simulate: no_such_sim.yaml
+protocols:
+  - type: paper
+estimators:
+  - type: acoustic_trilateration

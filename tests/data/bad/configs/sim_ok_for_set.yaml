@@ -1,0 +1,3 @@
+seed: 7
+camera:
+  width_px: 64

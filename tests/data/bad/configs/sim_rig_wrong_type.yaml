@@ -1,0 +1,3 @@
+seed: 7
+rig:
+  rangers: 4

@@ -1,0 +1,3 @@
+seed: 7
+water:
+  preset: lake

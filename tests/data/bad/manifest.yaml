@@ -1,0 +1,198 @@
+# The bad-input corpus: each malformed input, the trifuse command it goes through ({input}: its
+# path, for a dataset the overlay applied to a copy of tests/data/fixture; {tmp}: a fresh
+# directory; a name with _ok_ is a sound file that an entry's --set breaks), and the substrings the error output must hold (the file, and the line or key).
+# tests/data/bad_inputs_test.cpp runs them all and also requires a non-zero exit without a crash.
+
+# --- datasets: `trifuse dataset check` -------------------------------------------------------
+- input: datasets/acoustic_bad_header
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:1:", "header 't_s,sensor,range'"]
+- input: datasets/acoustic_empty
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv: empty file"]
+- input: datasets/acoustic_extra_field
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:13:", "expected 3 fields, got 4"]
+- input: datasets/acoustic_missing
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv: missing file"]
+- input: datasets/acoustic_nan_time
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:4:", "timestamps must be finite"]
+- input: datasets/acoustic_negative_range
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:10:", "column 'range_m'", "is not a range"]
+- input: datasets/acoustic_sensor_out_of_range
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:8:", "sensor 7 is out of range", "4 rangers"]
+- input: datasets/acoustic_time_backwards
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:12:", "t_s decreases", "at line 11"]
+- input: datasets/acoustic_truncated
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:82:", "truncated"]
+- input: datasets/acoustic_unparsable_range
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/acoustic.csv:6:", "column 'range_m'", "cannot parse '1.2.3'"]
+- input: datasets/case_yaml_bad_direction
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml:7:", "key 'truth.direction'", "L, S or R"]
+- input: datasets/case_yaml_id_mismatch
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml:2:", "key 'id'", "'c9'"]
+- input: datasets/case_yaml_missing
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml: missing file"]
+- input: datasets/case_yaml_missing_key
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml:28:", "missing key 'pressure.still_rows'"]
+- input: datasets/case_yaml_negative_rows
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml:26:", "key 'acoustic.rows'", "non-negative integer"]
+- input: datasets/case_yaml_syntax_error
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml:19:", "YAML syntax error"]
+- input: datasets/case_yaml_unknown_key
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml:31:", "unknown key 'colour'"]
+- input: datasets/case_yaml_wrong_type
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/case.yaml:4:", "key 'truth.x_m'", "got 'left'"]
+- input: datasets/dataset_yaml_bad_case_id
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml:96:", "cases[0]", "'../c0' is not a valid case id"]
+- input: datasets/dataset_yaml_bad_format
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml:2:", "format: must be trifuse.dataset/1"]
+- input: datasets/dataset_yaml_bad_jpeg_quality
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml:94:", "images.jpeg_quality", "got 101"]
+- input: datasets/dataset_yaml_missing
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml: missing file"]
+- input: datasets/dataset_yaml_missing_case
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c1: missing case directory"]
+- input: datasets/dataset_yaml_rig_invalid
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml:33:", "rig.rangers[0].max_range_m"]
+- input: datasets/dataset_yaml_rig_wrong_type
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml:12:", "rig.camera.intrinsics.width_px", "got 'wide'"]
+- input: datasets/dataset_yaml_seed_negative
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml:4:", "seed:", "got '-7'"]
+- input: datasets/dataset_yaml_truncated
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml: cases: missing", "truncated"]
+- input: datasets/dataset_yaml_unknown_key
+  args: ["dataset", "check", "{input}"]
+  expect: ["dataset.yaml:5:", "sead: unknown key"]
+- input: datasets/frames_corrupt_image
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/camera/000001_right.jpg: image does not decode", "frames.csv:3"]
+- input: datasets/frames_index_gap
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/frames.csv:4:", "column 'index': 3, expected 2"]
+- input: datasets/frames_missing_image
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/camera/000002_left.jpg: missing file", "frames.csv:4"]
+- input: datasets/frames_nan_time
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/frames.csv:5:", "timestamps must be finite"]
+- input: datasets/frames_path_escapes_case
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/frames.csv:3:", "column 'left'", "not a path inside the case directory"]
+- input: datasets/pressure_bad_number
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/pressure.csv:31:", "column 'p4_pa'", "cannot parse '103.5k'"]
+- input: datasets/pressure_bad_still_flag
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/pressure.csv:16:", "column 'still'"]
+- input: datasets/pressure_eight_ports
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/pressure.csv:1:", "(10 columns)", "the rig has 9 pressure ports"]
+- input: datasets/pressure_infinite
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/pressure.csv:26:", "column 'p2_pa'", "inf is not a pressure"]
+- input: datasets/pressure_rows_missing
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/pressure.csv: has 36 rows", "case.yaml:28 declares 41"]
+- input: datasets/pressure_short_row
+  args: ["dataset", "check", "{input}"]
+  expect: ["cases/c0/pressure.csv:21:", "expected 11 fields, got 6"]
+
+# --- sim configs and their rigs: `trifuse simulate --print-config` ------------------------------
+- input: configs/sim_invalid_value.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_invalid_value.yaml:3:13:", "camera.width_px", "got -5"]
+- input: configs/sim_not_a_mapping.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_not_a_mapping.yaml:1:1:", "expected a mapping"]
+- input: configs/sim_rig_bad_ranger.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_rig_bad_ranger.yaml:5:23:", "rig.rangers[0].half_angle_deg"]
+- input: configs/sim_rig_unknown_key.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_rig_unknown_key.yaml:5:7:", "rig.pressure_ports[0].facing: unknown key"]
+- input: configs/sim_rig_wrong_type.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_rig_wrong_type.yaml:3:12:", "rig.rangers: expected a sequence"]
+- input: configs/sim_seed_negative.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_seed_negative.yaml:1:7:", "seed:"]
+- input: configs/sim_syntax_error.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_syntax_error.yaml:5:", "YAML syntax error"]
+- input: configs/sim_unknown_key.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_unknown_key.yaml:4:3:", "camera.widht_px: unknown key", "did you mean 'width_px'"]
+- input: configs/sim_unknown_preset.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_unknown_preset.yaml:3:11:", "water.preset: unknown preset 'lake'"]
+- input: configs/sim_wrong_type.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_wrong_type.yaml:3:13:", "camera.width_px: expected an integer"]
+
+# --- --set overrides on a sound config -------------------------------------------------------
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "camera.nope=1", "--print-config"]
+  expect: ["--set", "camera.nope: unknown key"]
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "camera.width_px", "--print-config"]
+  expect: ["--set camera.width_px: expected dotted.key=value"]
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "camera.width_px=wide", "--print-config"]
+  expect: ["--set", "camera.width_px: expected an integer"]
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "seed.x=1", "--print-config"]
+  expect: ["--set seed.x=1", "'seed' is a scalar"]
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "rig.rangers[99999999999999999999].yaw_deg=1", "--print-config"]
+  expect: ["--set rig.rangers[99999999999999999999].yaw_deg=1", "out of range"]
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "rig.rangers[9].yaw_deg=1", "--print-config"]
+  expect: ["--set rig.rangers[9].yaw_deg=1", "index 9 out of range", "(size 4)"]
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "camera.width_px=[64", "--print-config"]
+  expect: ["--set camera.width_px", "YAML syntax error"]
+- input: configs/sim_ok_for_set.yaml
+  args: ["simulate", "{input}", "--set", "camera.width_px=3", "--print-config"]
+  expect: ["--set camera.width_px=3", "camera.width_px: must be in"]
+
+# --- experiment configs: `trifuse bench` (--print-config, or a run that must stop before work) --
+- input: configs/bench_unknown_key.yaml
+  args: ["bench", "{input}", "--print-config"]
+  expect: ["bench_unknown_key.yaml:7:1:", "protocol: unknown key (did you mean 'protocols'?)"]
+- input: configs/bench_ok_for_set.yaml
+  args: ["bench", "{input}", "--set", "threads=-1", "--print-config"]
+  expect: ["--set threads=-1", "threads: must be >= 0"]
+- input: configs/bench_estimator_bad_option.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["bench_estimator_bad_option.yaml", "estimators[0].max_age_s", "got 'soon'"]
+- input: configs/bench_missing_sim_config.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["bench_missing_sim_config.yaml", "datasets.quick.simulate", "no_such_sim.yaml"]
+- input: configs/bench_unknown_estimator.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["bench_unknown_estimator.yaml", "estimators[0].type", "unknown estimator type 'sonar_magic'"]
