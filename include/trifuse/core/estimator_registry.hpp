@@ -32,6 +32,9 @@ struct EstimatorSpec {
 
 /// Maps type names to factories. Layers register their estimators explicitly
 /// (e.g. register_geometry_estimators(registry)); nothing relies on static initialisation.
+/// Threads: add() must not run concurrently with any other call; once registration is over the
+/// const methods (create included) may be called from several threads at once, each with its
+/// own node (yaml-cpp nodes are not safe to share across threads).
 class EstimatorRegistry {
  public:
   using Factory = std::function<std::unique_ptr<Estimator>(const EstimatorSpec&)>;

@@ -18,6 +18,8 @@
 
 namespace trifuse::data {
 
+/// Immutable after construction: every method is const and may be called from several threads
+/// at once (load_images and observation only read files).
 class CaseReader {
  public:
   /// Reads case `case_id` of the dataset in `dataset_dir` taken with `rig`. Throws DataError

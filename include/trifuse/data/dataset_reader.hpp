@@ -9,6 +9,8 @@
 
 namespace trifuse::data {
 
+/// Immutable after construction: its const methods may be called from several threads at once
+/// (the harness's workers share one reader), and so may those of the CaseReaders it opens.
 class DatasetReader {
  public:
   /// Parses DIR/dataset.yaml. Throws DataError when it is missing, ConfigError naming file,
