@@ -68,6 +68,24 @@ TEST_P(EstimatorThreads, ClonesOnTwoThreadsAgreeWithOneInSequence) {
   RecordProperty("valid", static_cast<int>(valid));
 }
 
+// The registry after registration: two threads building every type at once get what one does.
+TEST(EstimatorRegistryThreads, BuildsEveryTypeFromTwoThreadsAtOnce) {
+  const SensorRig rig = SensorRig::paper_default();
+  const auto types = testing::registered_types();
+  auto build_all = [&](std::vector<std::string>& names) {
+    for (const auto& t : types) names.push_back(testing::make_registered(t, rig)->name());
+  };
+  std::vector<std::string> sequential, a, b;
+  build_all(sequential);
+  std::thread ta([&] { build_all(a); });
+  std::thread tb([&] { build_all(b); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, sequential);
+  EXPECT_EQ(b, sequential);
+  EXPECT_EQ(sequential.size(), types.size());
+}
+
 INSTANTIATE_TEST_SUITE_P(AllRegistered, EstimatorThreads, ::testing::ValuesIn(testing::registered_types()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EstimatorThreads);
