@@ -21,8 +21,8 @@ case "$mode" in
   sanitize)
     export TRIFUSE_BUILD_DIR="${TRIFUSE_BUILD_DIR:-$root/build-sanitize}"
     cmake_args+=("${debug_flags[@]}" -DTRIFUSE_SANITIZE=ON -DTRIFUSE_BUILD_BENCHMARKS=OFF)
-    # Leak reports come from the libraries' process-lifetime caches (OpenCV, VTK, LibTorch), not
-    # from trifuse; every other finding aborts the test that triggered it.
+    # Leak checking is off (LeakSanitizer also reports the process-lifetime caches of the
+    # libraries: docs/reliability.md); every other finding aborts the test that triggered it.
     export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1}"
     export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
     ;;

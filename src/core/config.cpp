@@ -86,7 +86,12 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 void Reader::finish() {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {  // a complex key ("? [a, b]"): as<std::string> would throw
+      problem(kv.first, path_.empty() ? "document" : path_,
+              "a key must be a plain name, got " + detail::describe_node(kv.first));
+      continue;
+    }
+    const std::string key = kv.first.Scalar();
     if (seen_.count(key) != 0) continue;
     // Suggest the nearest known key; list them all only when there are few.
     std::string best;

@@ -46,10 +46,17 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
   }
   EstimatorSpec spec;
   spec.type = type;
-  spec.name = node["name"].IsDefined() ? node["name"].as<std::string>() : type;
+  const YAML::Node name = node["name"];
+  if (name.IsDefined() && !name.IsScalar())
+    throw ConfigError({config::location(source, name) + ": " + (path.empty() ? "" : path + ".") +
+                       "name: expected a string, got " + config::detail::describe_node(name)});
+  spec.name = name.IsDefined() ? name.Scalar() : type;
   spec.options = YAML::Node(YAML::NodeType::Map);
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())
+      throw ConfigError({config::location(source, kv.first) + ": " + (path.empty() ? "" : path + ": ") +
+                         "a key must be a plain name, got " + config::detail::describe_node(kv.first)});
+    const std::string key = kv.first.Scalar();
     if (key != "type" && key != "name") spec.options[key] = kv.second;
   }
   spec.source = source;

@@ -112,6 +112,14 @@ TEST(Config, UnknownKeyIsRejectedWithItsPathAndLine) {
   EXPECT_NE(p[0].find("unknown key"), std::string::npos) << p[0];
 }
 
+// Found by the rig fuzzer: a complex key ("? ...") escaped as YAML::TypedBadConversion.
+TEST(Config, AComplexKeyIsRejectedWithItsLine) {
+  const auto p = problems_of("count: 1\ninner:\n  ? [gain, 2]\n  : 3\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("test.yaml:3:"), std::string::npos) << p[0];
+  EXPECT_NE(p[0].find("inner: a key must be a plain name"), std::string::npos) << p[0];
+}
+
 TEST(Config, UnknownKeyInsideASequenceNamesTheIndex) {
   const auto p = problems_of("stages:\n  - {gain: 1}\n  - {gain: 2, bogus: 1}\n");
   ASSERT_EQ(p.size(), 1u);

@@ -137,6 +137,15 @@ TEST(Estimator, EstimatesFromData) {
   EXPECT_EQ(none.invalid_reason, "no ranger heard an echo");
 }
 
+TEST(EstimatorRegistry, ANonScalarNameOrKeyIsAConfigError) {
+  const auto reg = make_registry();
+  const SensorRig rig = SensorRig::paper_default();
+  EXPECT_THROW(reg.create(config::load_string("type: range_centroid\nname: [a, b]\n", "exp.yaml"), rig, "exp.yaml"),
+               ConfigError);
+  EXPECT_THROW(reg.create(config::load_string("type: range_centroid\n? [scale]\n: 2\n", "exp.yaml"), rig, "exp.yaml"),
+               ConfigError);
+}
+
 TEST(EstimatorRegistry, BuildsByTypeWithNameAndOptions) {
   const auto reg = make_registry();
   const SensorRig rig = SensorRig::paper_default();

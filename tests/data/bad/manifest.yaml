@@ -132,6 +132,9 @@
 - input: configs/sim_rig_bad_ranger.yaml
   args: ["simulate", "{input}", "--print-config"]
   expect: ["sim_rig_bad_ranger.yaml:5:23:", "rig.rangers[0].half_angle_deg"]
+- input: configs/sim_rig_complex_key.yaml
+  args: ["simulate", "{input}", "--print-config"]
+  expect: ["sim_rig_complex_key.yaml:4:5:", "rig: a key must be a plain name"]
 - input: configs/sim_rig_unknown_key.yaml
   args: ["simulate", "{input}", "--print-config"]
   expect: ["sim_rig_unknown_key.yaml:5:7:", "rig.pressure_ports[0].facing: unknown key"]
