@@ -236,7 +236,8 @@ TEST(Simulator, WakeAndRangeNoiseInTheWrittenData) {
   // Range noise: the inner beams' readings of the target straight ahead, near and far.
   auto spread = [&](const std::string& id, double expected_m) {
     std::vector<double> r;
-    for (const auto& row : reader.open_case(id).acoustic())
+    const auto c = reader.open_case(id);  // iterating open_case(id).acoustic() read a destroyed reader
+    for (const auto& row : c.acoustic())
       if ((row.sensor == 1 || row.sensor == 2) && std::abs(row.range_m - expected_m) < 0.05) r.push_back(row.range_m);
     double m = 0;
     for (double v : r) m += v / static_cast<double>(r.size());
