@@ -18,4 +18,9 @@ if(TRIFUSE_SANITIZE)
   set(trifuse_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_compile_options(${trifuse_sanitize_flags})
   add_link_options(${trifuse_sanitize_flags})
+  # Under ASan (__SANITIZE_ADDRESS__) Eigen switches to its handmade aligned allocator, while the
+  # uninstrumented Debian libraries (PCL) keep malloc: a cloud resized inside libpcl and freed in
+  # our code then reads outside its block. Keep Eigen's choice the libraries made (glibc's malloc
+  # is 16-byte aligned on x86-64). See docs/reliability.md.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
