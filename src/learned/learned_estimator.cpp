@@ -235,13 +235,13 @@ std::string LearnedEstimator::sensor_fault(const Observation& obs) {
 
 Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   Impl& m = *impl_;  // the network is only read (eval mode, inference guard)
-  if (!m.net) return Estimate::invalid("not trained: fit() it or give a checkpoint");
-  if (std::string why = sensor_fault(obs); !why.empty()) return Estimate::invalid(why);
+  if (!m.net) return Estimate::invalid("not trained: fit() it or give a checkpoint", InvalidReason::kNotReady);
+  if (std::string why = sensor_fault(obs); !why.empty()) return Estimate::invalid(why, InvalidReason::kBadInput);
   PreprocessedSample s;
   try {
     s = m.pre->preprocess(obs);
   } catch (const ModelError& e) {
-    return Estimate::invalid(e.what());
+    return Estimate::invalid(e.what(), InvalidReason::kBadInput);  // a missing or malformed part
   }
   const SampleLayout& l = m.pre->layout();
   BatchBuffers b;
@@ -255,7 +255,7 @@ Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   const float* p = y.data_ptr<float>();
   Estimate e;
   e.position_world_m = {2.0 * p[0], 4.0 * p[1]};
-  if (!e.position_world_m.allFinite()) return Estimate::invalid("the network gave a non-finite output");
+  if (!e.position_world_m.allFinite()) return Estimate::invalid("the network gave a non-finite output", InvalidReason::kInternalError);
   e.valid = true;
   e.covariance_m2 = m.calibration.covariance_at(e.position_world_m.y());
   e.d = std::clamp(static_cast<double>(p[2]), 0.0, 1.0);

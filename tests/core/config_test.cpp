@@ -114,6 +114,14 @@ TEST(Config, UnknownKeyIsRejectedWithItsPathAndLine) {
   EXPECT_NE(p[0].find("unknown key"), std::string::npos) << p[0];
 }
 
+// Found by the rig fuzzer: a complex key ("? ...") escaped as YAML::TypedBadConversion.
+TEST(Config, AComplexKeyIsRejectedWithItsLine) {
+  const auto p = problems_of("count: 1\ninner:\n  ? [gain, 2]\n  : 3\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("test.yaml:3:"), std::string::npos) << p[0];
+  EXPECT_NE(p[0].find("inner: a key must be a plain name"), std::string::npos) << p[0];
+}
+
 TEST(Config, UnknownKeyInsideASequenceNamesTheIndex) {
   const auto p = problems_of("stages:\n  - {gain: 1}\n  - {gain: 2, bogus: 1}\n");
   ASSERT_EQ(p.size(), 1u);
@@ -228,6 +236,10 @@ TEST(Config, MalformedOverridesAreRejected) {
   EXPECT_THROW(config::apply_override(root, "count.sub=3"), ConfigError);     // walks through a scalar
   EXPECT_THROW(config::apply_override(root, "stages[4].gain=3"), ConfigError);  // out of range
   EXPECT_THROW(config::apply_override(root, "stages.x.gain=3"), ConfigError);   // not an index
+  // An index beyond size_t is out of range like any other (it threw std::out_of_range).
+  EXPECT_THROW(config::apply_override(root, "stages[99999999999999999999].gain=3"), ConfigError);
+  EXPECT_THROW(config::apply_override(root, "stages.99999999999999999999=3"), ConfigError);
+  EXPECT_FALSE(config::find(root, "stages[99999999999999999999].gain").IsDefined());
   try {
     config::apply_overrides(root, {"a", "b"});
     FAIL();

@@ -1,0 +1,7 @@
+// libFuzzer entry of the dataset_yaml target (fuzz/fuzz_targets.hpp says what it reads and checks).
+#include "fuzz_targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  trifuse::fuzz::targets().at("dataset_yaml")(std::string(reinterpret_cast<const char*>(data), size));
+  return 0;
+}
