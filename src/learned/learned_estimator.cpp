@@ -255,7 +255,8 @@ Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   const float* p = y.data_ptr<float>();
   Estimate e;
   e.position_world_m = {2.0 * p[0], 4.0 * p[1]};
-  if (!e.position_world_m.allFinite()) return Estimate::invalid("the network gave a non-finite output", InvalidReason::kInternalError);
+  if (!e.position_world_m.allFinite())
+    return Estimate::invalid("the network gave a non-finite output", InvalidReason::kInternalError);
   e.valid = true;
   e.covariance_m2 = m.calibration.covariance_at(e.position_world_m.y());
   e.d = std::clamp(static_cast<double>(p[2]), 0.0, 1.0);
