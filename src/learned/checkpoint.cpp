@@ -80,7 +80,9 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& m, TrimodalN
     a.write("optimizer", o);
   }
   const std::filesystem::path target(path);
-  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
+  std::error_code dir_error;
+  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path(), dir_error);
+  if (dir_error) throw DataError(path + ": cannot create the checkpoint's directory: " + dir_error.message());
   const std::string tmp = temporary_path_for(path);
   try {
     a.save_to(tmp);

@@ -175,6 +175,21 @@ TEST(Checkpoint, AnotherArchitectureIsAnErrorNamingBothAndTheKey) {
   EXPECT_NO_THROW(check_architecture(read_checkpoint_meta(ck), ck, f.cfg, "same"));
 }
 
+TEST(Checkpoint, AnUnwritablePlaceIsAnErrorNamingItAndLeavesNoFile) {
+  Fixture f;
+  const std::string blocker = temp_path("a_file");
+  std::ofstream(blocker) << "not a directory";
+  const std::string ck = blocker + "/sub/checkpoint.pt";  // its directory cannot exist
+  CheckpointMeta meta;
+  try {
+    Trainer(f.cfg, tiny_recipe(1), f.pre).run(f.cache, f.train, f.val, ck, false, "data", {}, meta);
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(ck), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(ck));
+}
+
 TEST(Checkpoint, ATruncatedFileIsAnErrorNamingIt) {
   Fixture f;
   CheckpointMeta meta;
