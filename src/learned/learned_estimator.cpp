@@ -235,7 +235,6 @@ std::string LearnedEstimator::sensor_fault(const Observation& obs) {
 
 Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   Impl& m = *impl_;  // the network is only read (eval mode, inference guard)
-  if (!m.net) return Estimate::invalid("not trained: fit() it or give a checkpoint", InvalidReason::kNotReady);
   if (std::string why = sensor_fault(obs); !why.empty()) return Estimate::invalid(why, InvalidReason::kBadInput);
   PreprocessedSample s;
   try {
@@ -243,6 +242,7 @@ Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   } catch (const ModelError& e) {
     return Estimate::invalid(e.what(), InvalidReason::kBadInput);  // a missing or malformed part
   }
+  if (!m.net) return Estimate::invalid("not trained: fit() it or give a checkpoint", InvalidReason::kNotReady);
   const SampleLayout& l = m.pre->layout();
   BatchBuffers b;
   b.size = 1;

@@ -36,28 +36,28 @@
   expect: ["cases/c0/acoustic.csv:6:", "column 'range_m'", "cannot parse '1.2.3'"]
 - input: datasets/case_yaml_bad_direction
   args: ["dataset", "check", "{input}"]
-  expect: ["cases/c0/case.yaml:7:", "key 'truth.direction'", "L, S or R"]
+  expect: ["cases/c0/case.yaml:7:", "truth.direction:", "one of {L, S, R}", "'X'"]
 - input: datasets/case_yaml_id_mismatch
   args: ["dataset", "check", "{input}"]
-  expect: ["cases/c0/case.yaml:2:", "key 'id'", "'c9'"]
+  expect: ["cases/c0/case.yaml:2:", "id:", "'c9'", "does not match the case directory"]
 - input: datasets/case_yaml_missing
   args: ["dataset", "check", "{input}"]
   expect: ["cases/c0/case.yaml: missing file"]
 - input: datasets/case_yaml_missing_key
   args: ["dataset", "check", "{input}"]
-  expect: ["cases/c0/case.yaml:28:", "missing key 'pressure.still_rows'"]
+  expect: ["cases/c0/case.yaml:28:", "pressure.still_rows: missing key"]
 - input: datasets/case_yaml_negative_rows
   args: ["dataset", "check", "{input}"]
-  expect: ["cases/c0/case.yaml:26:", "key 'acoustic.rows'", "non-negative integer"]
+  expect: ["cases/c0/case.yaml:26:", "acoustic.rows:", "non-negative integer"]
 - input: datasets/case_yaml_syntax_error
   args: ["dataset", "check", "{input}"]
   expect: ["cases/c0/case.yaml:19:", "YAML syntax error"]
 - input: datasets/case_yaml_unknown_key
   args: ["dataset", "check", "{input}"]
-  expect: ["cases/c0/case.yaml:31:", "unknown key 'colour'"]
+  expect: ["cases/c0/case.yaml:31:", "colour: unknown key"]
 - input: datasets/case_yaml_wrong_type
   args: ["dataset", "check", "{input}"]
-  expect: ["cases/c0/case.yaml:4:", "key 'truth.x_m'", "got 'left'"]
+  expect: ["cases/c0/case.yaml:4:", "truth.x_m:", "got 'left'"]
 - input: datasets/dataset_yaml_bad_case_id
   args: ["dataset", "check", "{input}"]
   expect: ["dataset.yaml:96:", "cases[0]", "'../c0' is not a valid case id"]
