@@ -32,18 +32,18 @@ extern "C" void on_sigint(int) { learned::training_stop_flag().store(true); }
 
 int train(const TrainArgs& a) {
   const eval::ExperimentConfig cfg = eval::ExperimentConfig::load(a.config, a.overrides);
-  std::shared_ptr<std::unique_ptr<ProgressBar>> bar = std::make_shared<std::unique_ptr<ProgressBar>>();
+  std::unique_ptr<ProgressBar> bar;  // one at a time: preprocessing, then each epoch
   eval::BenchProgress data;
-  data.begin = [bar](const std::string& label, std::size_t total) { *bar = std::make_unique<ProgressBar>(label, total); };
-  data.tick = [bar](std::size_t n) { if (*bar) (*bar)->tick(n); };
-  data.end = [bar]() { bar->reset(); };
+  data.begin = [&](const std::string& label, std::size_t total) { bar = std::make_unique<ProgressBar>(label, total); };
+  data.tick = [&](std::size_t n) { if (bar) bar->tick(n); };
+  data.end = [&]() { bar.reset(); };
   learned::TrainProgress epochs;
-  epochs.begin_epoch = [bar](int epoch, int total, std::size_t samples) {
-    bar->reset();
-    *bar = std::make_unique<ProgressBar>("epoch " + std::to_string(epoch) + "/" + std::to_string(total), samples);
+  epochs.begin_epoch = [&](int epoch, int total, std::size_t samples) {
+    bar.reset();
+    bar = std::make_unique<ProgressBar>("epoch " + std::to_string(epoch) + "/" + std::to_string(total), samples);
   };
-  epochs.tick = [bar](std::size_t n, double, double) { if (*bar) (*bar)->tick(n); };
-  epochs.end_epoch = [bar](const learned::EpochRecord&) { bar->reset(); };  // the trainer logs the epoch
+  epochs.tick = [&](std::size_t n, double, double) { if (bar) bar->tick(n); };
+  epochs.end_epoch = [&](const learned::EpochRecord&) { bar.reset(); };  // the trainer logs the epoch
   eval::TrainRequest req{a.estimator, a.protocol, a.out, a.resume, a.threads};
   std::signal(SIGINT, on_sigint);
   try {
@@ -56,7 +56,7 @@ int train(const TrainArgs& a) {
     return kOk;
   } catch (const learned::TrainingStopped& e) {
     std::signal(SIGINT, SIG_DFL);
-    bar->reset();
+    bar.reset();
     spdlog::warn("{}; continue with --resume", e.what());
     return 130;
   }

@@ -90,7 +90,7 @@ std::vector<Problem> ExperimentConfig::validate() const {
         p.add(key, "must be a mapping with a `type`");
         continue;
       }
-      const std::string n = e["name"].IsDefined() ? e["name"].as<std::string>() : e["type"].as<std::string>();
+      const std::string n = estimator_name(e);
       p.require(names.insert(n).second, key + ".name", "estimator name '" + n + "' is used twice");
     }
   }
@@ -105,6 +105,11 @@ ExperimentConfig ExperimentConfig::load(const std::string& path, const std::vect
   c.source = path;
   c.overrides = overrides;
   return c;
+}
+
+std::string estimator_name(const YAML::Node& node) {
+  if (node["name"] && node["name"].IsScalar()) return node["name"].as<std::string>();
+  return node["type"] && node["type"].IsScalar() ? node["type"].as<std::string>() : "";
 }
 
 std::string ExperimentConfig::resolve_path(const std::string& p) const {

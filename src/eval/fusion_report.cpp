@@ -13,16 +13,12 @@ namespace trifuse::eval {
 
 namespace {
 
-std::string name_of(const YAML::Node& n) {
-  return n["name"] ? n["name"].as<std::string>() : n["type"] ? n["type"].as<std::string>() : "";
-}
-
 // The member names of a fusion node (nested strategies count by their own name).
 std::vector<std::string> members_of(const YAML::Node& n) {
   std::vector<std::string> out;
   if (n["members"] && n["members"].IsSequence())
-    for (const auto& m : n["members"]) out.push_back(name_of(m));
-  if (n["member"] && n["member"].IsMap()) out.push_back(name_of(n["member"]));
+    for (const auto& m : n["members"]) out.push_back(estimator_name(m));
+  if (n["member"] && n["member"].IsMap()) out.push_back(estimator_name(n["member"]));
   return out;
 }
 
@@ -51,7 +47,7 @@ std::string fusion_vs_members_markdown(const ExperimentConfig& cfg, const BenchR
   for (const auto& p : r.predictions) by[key(p.estimator, p)] = &p;
   std::ostringstream s;
   for (const auto& node : cfg.estimators) {
-    const std::string fused = name_of(node);
+    const std::string fused = estimator_name(node);
     std::vector<std::string> members;
     for (const auto& m : members_of(node))
       if (benchmarked.count(m) && m != fused) members.push_back(m);

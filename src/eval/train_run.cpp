@@ -14,17 +14,13 @@ namespace trifuse::eval {
 
 namespace {
 
-std::string name_of(const YAML::Node& node) {
-  return node["name"] ? node["name"].as<std::string>() : node["type"].as<std::string>("");
-}
-
 std::size_t find_estimator(const ExperimentConfig& cfg, const std::string& wanted) {
   std::string names;
   for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
     const YAML::Node& n = cfg.estimators[i];
     const bool learned = n["type"] && n["type"].as<std::string>() == "learned_net";
-    if (learned) names += (names.empty() ? "" : ", ") + name_of(n);
-    if (wanted.empty() ? learned : name_of(n) == wanted) {
+    if (learned) names += (names.empty() ? "" : ", ") + estimator_name(n);
+    if (wanted.empty() ? learned : estimator_name(n) == wanted) {
       if (!learned)
         throw ConfigError({cfg.source + ": estimators[" + std::to_string(i) + "] (" + wanted +
                            ") is not a learned_net; trifuse train trains networks"});

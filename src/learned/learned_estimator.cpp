@@ -106,8 +106,8 @@ struct LearnedEstimator::Impl {
   ResidualCalibration calibration;
   std::string history_json = "[]";
 
-  void load(const std::string& path) {
-    const CheckpointMeta meta = read_checkpoint_meta(path);
+  void load(const std::string& path) { load(path, read_checkpoint_meta(path)); }
+  void load(const std::string& path, const CheckpointMeta& meta) {
     check_architecture(meta, path, cfg, model_source);
     if (!meta.finished || meta.calibration_yaml.empty())
       throw ModelError(path + ": the checkpoint's training did not finish (epoch " + std::to_string(meta.epochs_done) +
@@ -177,11 +177,14 @@ void LearnedEstimator::fit(const LabelledSource& source) {
     ckpt = (fs::path(o.fit_cache_dir) / ("fit-" + fit_key + ".pt")).string();
     resume = true;
   }
-  if (resume && !ckpt.empty() && fs::exists(ckpt) && read_checkpoint_meta(ckpt).finished) {
-    spdlog::info("{}: using the trained checkpoint {}", name_, ckpt);
-    m->load(ckpt);
-    impl_ = m;
-    return;
+  if (resume && !ckpt.empty() && fs::exists(ckpt)) {
+    const CheckpointMeta meta = read_checkpoint_meta(ckpt);
+    if (meta.finished) {
+      spdlog::info("{}: using the trained checkpoint {}", name_, ckpt);
+      m->load(ckpt, meta);
+      impl_ = m;
+      return;
+    }
   }
   const int workers = workers_or_all(o.preprocess_workers);
   const SampleCache cache = o.fit_cache_dir.empty() || data_key.empty()

@@ -60,18 +60,22 @@ EpochRecord evaluate(TrimodalNet& net, const SampleCache& cache, const std::vect
   r.val_loss = r.val_rmse_x_m = r.val_rmse_y_m = r.val_direction_accuracy = std::nan("");
   if (val.empty()) return r;
   const auto pred = predict_samples(net, cache, val, static_cast<std::size_t>(std::max(o.batch_size, 1)));
-  double loss = 0, ex = 0, ey = 0, hits = 0;
-  const auto sl1 = [&](double e) { e = std::abs(e); return e < o.smooth_l1_beta ? 0.5 * e * e / o.smooth_l1_beta : e - 0.5 * o.smooth_l1_beta; };
+  std::vector<float> p, t;
+  double ex = 0, ey = 0, hits = 0;
   const auto cls = [](double d) { return std::lround(std::clamp(d, 0.0, 1.0) * 2.0); };
   for (std::size_t k = 0; k < val.size(); ++k) {
-    const float* t = cache.target(val[k]);
-    for (int s = 0; s < 3; ++s) loss += o.lambda[static_cast<std::size_t>(s)] * sl1(pred[k][static_cast<std::size_t>(s)] - t[s]);
-    ex += std::pow(2.0 * (pred[k][0] - t[0]), 2);
-    ey += std::pow(4.0 * (pred[k][1] - t[1]), 2);
-    hits += cls(pred[k][2]) == cls(t[2]) ? 1 : 0;
+    const float* target = cache.target(val[k]);
+    p.insert(p.end(), pred[k].begin(), pred[k].end());
+    t.insert(t.end(), target, target + 3);
+    ex += std::pow(2.0 * (pred[k][0] - target[0]), 2);
+    ey += std::pow(4.0 * (pred[k][1] - target[1]), 2);
+    hits += cls(pred[k][2]) == cls(target[2]) ? 1 : 0;
   }
+  const auto n_rows = static_cast<std::int64_t>(val.size());
+  const double loss = weighted_loss(torch::from_blob(p.data(), {n_rows, 3}), torch::from_blob(t.data(), {n_rows, 3}),
+                                    o.lambda, o.smooth_l1_beta).item<double>();
   const double n = static_cast<double>(val.size());
-  r.val_loss = loss / n;
+  r.val_loss = loss;
   r.val_rmse_x_m = std::sqrt(ex / n);
   r.val_rmse_y_m = std::sqrt(ey / n);
   r.val_direction_accuracy = hits / n;
@@ -211,13 +215,14 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
       const NetworkBatch nb = to_network_batch(b, cfg_, cache.layout());
       const torch::Tensor target = torch::from_blob(b.target.data(), {static_cast<std::int64_t>(b.size), 3});
       const torch::Tensor loss = weighted_loss(net->forward(nb), target, opt_.lambda, opt_.smooth_l1_beta);
-      if (!std::isfinite(loss.item<double>()))
+      const double loss_value = loss.item<double>();
+      if (!std::isfinite(loss_value))
         throw ModelError("training diverged: the loss is not finite in epoch " + std::to_string(epoch + 1) +
                          " (lower train.learning_rate)");
       optimizer->zero_grad();
       loss.backward();
       optimizer->step();
-      loss_sum += loss.item<double>();
+      loss_sum += loss_value;
       ++step;
       seen += b.size;
       const double sps = static_cast<double>(seen) / std::chrono::duration<double>(Clock::now() - t0).count();

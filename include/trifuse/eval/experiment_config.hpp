@@ -101,6 +101,10 @@ struct ReportOptions {
   }
 };
 
+/// The name an estimator node of `estimators:` goes by: its `name`, else its `type` ("" when it
+/// has neither).
+std::string estimator_name(const YAML::Node& node);
+
 /// A whole experiment.
 struct ExperimentConfig {
   std::string name = "experiment";
