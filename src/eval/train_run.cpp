@@ -65,7 +65,9 @@ TrainRunResult run_training(const ExperimentConfig& cfg, const TrainRequest& req
   auto estimator = builtin_registry().create(node, d.reader->header().rig, cfg.source,
                                              "estimators[" + std::to_string(index) + "]");
   if (prepare) prepare(*estimator);
-  std::filesystem::create_directories(req.out_dir);
+  std::error_code dir_error;
+  std::filesystem::create_directories(req.out_dir, dir_error);
+  if (dir_error) throw DataError(req.out_dir + ": cannot create the output directory (" + dir_error.message() + ")");
   spdlog::info("train {} on the {} training split of {}: {} observations, checkpoints in {}", estimator->name(),
                spec.result_name(), ds, split.train_count(), req.out_dir);
   if (progress.begin) progress.begin("preprocess " + estimator->name(), split.train_count());

@@ -44,7 +44,11 @@ BatchLoader::BatchLoader(const SampleCache& cache, std::vector<std::size_t> subs
 
 BatchLoader::~BatchLoader() { stop(); }
 
-std::size_t BatchLoader::batches_per_epoch() const { return (subset_.size() + batch_size_ - 1) / batch_size_; }
+std::size_t BatchLoader::batches_per_epoch() const {
+  const std::size_t n = subset_.size(), full = n / batch_size_, rest = n % batch_size_;
+  // Training (shuffled): a last batch of one sample is dropped, BatchNorm cannot train on one.
+  return full + (rest > 1 || (rest == 1 && (!shuffle_ || batch_size_ == 1)) ? 1 : 0);
+}
 
 std::vector<std::size_t> BatchLoader::order(std::uint64_t epoch) const {
   std::vector<std::size_t> o = subset_;

@@ -1,7 +1,8 @@
 #include "learned/checkpoint.hpp"
 
-#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <torch/serialize.h>
 #include <yaml-cpp/yaml.h>
@@ -9,6 +10,7 @@
 #include "trifuse/core/atomic_file.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
+#include "learned/zip_integrity.hpp"
 
 namespace trifuse::learned {
 
@@ -49,6 +51,35 @@ std::string first_difference(const YAML::Node& a, const YAML::Node& b, const std
   return "";
 }
 
+// LibTorch's message without the C++ backtrace it appends (c10::Error), on one line.
+std::string torch_message(const std::exception& e) {
+  const auto* c10 = dynamic_cast<const c10::Error*>(&e);
+  std::string m = c10 ? c10->what_without_backtrace() : e.what();
+  m = m.substr(0, m.find('\n'));
+  return m.size() > 300 ? m.substr(0, 300) + "..." : m;
+}
+
+// Reads the whole file, checks every record's CRC-32 (LibTorch does not), and opens it.
+torch::serialize::InputArchive open_archive(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw ModelError(path + ": no such checkpoint file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in && !in.eof()) throw ModelError(path + ": cannot read the checkpoint");
+  const std::string content = bytes.str();
+  if (content.empty()) throw ModelError(path + ": not a readable checkpoint: the file is empty");
+  if (const std::string problem = zip_integrity_problem(content); !problem.empty())
+    throw ModelError(path + ": not a readable checkpoint: " + problem);
+  torch::serialize::InputArchive a;
+  try {
+    std::istringstream stream(content);
+    a.load_from(stream);
+  } catch (const std::exception& e) {
+    throw ModelError(path + ": not a readable checkpoint (truncated or another format): " + torch_message(e));
+  }
+  return a;
+}
+
 }  // namespace
 
 std::string network_yaml(const NetworkConfig& cfg) { return config::dump(config::to_yaml(cfg)); }
@@ -83,29 +114,21 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& m, TrimodalN
   std::error_code dir_error;
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path(), dir_error);
   if (dir_error) throw DataError(path + ": cannot create the checkpoint's directory: " + dir_error.message());
-  const std::string tmp = temporary_path_for(path);
+  // Serialized in memory, then written by write_file_atomically: every write's error checked
+  // (a full disk names the file and ENOSPC), fsync'ed before the rename, so a power loss after
+  // it cannot leave an empty checkpoint, and nothing of LibTorch's file handling to trust.
+  std::ostringstream bytes;
   try {
-    a.save_to(tmp);
+    a.save_to(bytes);
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
-    throw DataError(path + ": cannot write the checkpoint: " + e.what());
+    throw DataError(path + ": cannot serialize the checkpoint: " + torch_message(e));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw DataError(path + ": cannot write the checkpoint: " + ec.message());
-  }
+  remove_stale_temporaries(path);  // a run killed mid-write left its partial temporary file
+  write_file_atomically(path, bytes.str());
 }
 
 CheckpointMeta read_checkpoint_meta(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw ModelError(path + ": no such checkpoint file");
-  torch::serialize::InputArchive a;
-  try {
-    a.load_from(path);
-  } catch (const std::exception& e) {
-    throw ModelError(path + ": not a readable checkpoint (truncated or another format): " + std::string(e.what()).substr(0, 200));
-  }
+  torch::serialize::InputArchive a = open_archive(path);
   if (get(a, "format", path).toStringRef() != kCheckpointFormat)
     throw ModelError(path + ": checkpoint format " + get(a, "format", path).toStringRef() + ", expected " + kCheckpointFormat);
   CheckpointMeta m;
@@ -123,8 +146,7 @@ CheckpointMeta read_checkpoint_meta(const std::string& path) {
 
 void load_checkpoint(const std::string& path, TrimodalNet& net, TrimodalNet* best, torch::optim::Optimizer* optimizer) {
   try {
-    torch::serialize::InputArchive a;
-    a.load_from(path);
+    torch::serialize::InputArchive a = open_archive(path);
     torch::serialize::InputArchive model;
     a.read("model", model);
     net->load(model);
@@ -135,7 +157,7 @@ void load_checkpoint(const std::string& path, TrimodalNet& net, TrimodalNet* bes
   } catch (const trifuse::Error&) {
     throw;
   } catch (const std::exception& e) {
-    throw ModelError(path + ": the weights do not load: " + std::string(e.what()).substr(0, 300));
+    throw ModelError(path + ": the weights do not load: " + torch_message(e));
   }
 }
 

@@ -281,7 +281,9 @@ SampleCache SampleCache::open_or_build(const std::string& dir, const std::string
   const std::string k = key(dataset_key, pre);
   const std::string path = (std::filesystem::path(dir) / ("samples_" + k + ".bin")).string();
   if (auto cached = load(path, k, pre.layout()); cached && cached->size() == source.size()) return std::move(*cached);
-  std::filesystem::create_directories(dir);
+  std::error_code dir_error;
+  std::filesystem::create_directories(dir, dir_error);
+  if (dir_error) throw DataError(dir + ": cannot create the sample cache's directory (" + dir_error.message() + ")");
   SampleCache c = build(source, pre, workers);
   c.save(path, k);
   return c;

@@ -169,7 +169,9 @@ double Trainer::learning_rate(int epoch, std::size_t step, std::size_t steps_per
 TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t>& train,
                          const std::vector<std::size_t>& val, const std::string& checkpoint_path, bool resume,
                          const std::string& data_key, const TrainProgress& progress, CheckpointMeta& meta) {
-  if (train.empty()) throw ModelError("training: the training part is empty");
+  if (train.size() < 2)
+    throw ModelError("training: the training part has " + std::to_string(train.size()) +
+                     " sample(s); BatchNorm needs at least 2 (a smaller validation share, or more data)");
   const TorchThreads threads(opt_.threads);
   torch::manual_seed(opt_.seed);
   TrimodalNet net(cfg_), best(cfg_);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "trifuse/core/atomic_file.hpp"
+#include "trifuse/core/error.hpp"
 
 namespace trifuse {
 namespace {
@@ -67,6 +68,39 @@ TEST(ReplaceDirectory, ACrashBetweenTheRenamesLosesNothing) {
   make_dir_with(d.p / "out.old", "stale");
   restore_interrupted_replace((d.p / "out").string());
   EXPECT_EQ(read(d.p / "out/data.txt"), "new");
+}
+
+// A writer killed mid-write leaves its temporary file; the next writer removes it, but not one
+// of a writer that still runs, nor another file's.
+TEST(WriteFileAtomically, StaleTemporariesOfDeadWritersAreRemoved) {
+  Dir d;
+  const std::string target = (d.p / "ck.pt").string();
+  const fs::path dead = d.p / "ck.pt.tmp.99999999.0";  // beyond any pid_max: no such process
+  const fs::path live = d.p / ("ck.pt.tmp." + std::to_string(::getpid()) + ".7");
+  const fs::path other = d.p / "other.pt.tmp.99999999.0";
+  for (const auto& f : {dead, live, other}) std::ofstream(f) << "partial";
+  remove_stale_temporaries(target);
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other));
+}
+
+// A failed write (here: a directory stands where the file goes) names the target, leaves no
+// temporary file, and an earlier file beside it is untouched.
+TEST(WriteFileAtomically, AFailedWriteNamesTheFileAndKeepsThePreviousOne) {
+  Dir d;
+  const std::string target = (d.p / "metrics.json").string();
+  write_file_atomically(target, "old");
+  fs::create_directories(d.p / "blocked.json");  // a directory where the file should go
+  try {
+    write_file_atomically((d.p / "blocked.json").string(), "new");
+    FAIL() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("blocked.json"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read(d.p / "metrics.json"), "old");
+  for (const auto& f : fs::directory_iterator(d.p))
+    EXPECT_EQ(f.path().filename().string().find(".tmp."), std::string::npos) << f.path();
 }
 
 }  // namespace

@@ -113,13 +113,13 @@ TEST(SampleCache, MissingModalityNamesTheSample) {
 }
 
 TEST(BatchLoader, EveryEpochVisitsEverySampleOnceInASeededOrder) {
-  const VectorSource src = source(3, 7);
+  const VectorSource src = source(3, 6);
   const SamplePreprocessor pre(small_config(), SensorRig::paper_default());
   const SampleCache cache = SampleCache::build(src, pre, 2);
   std::vector<std::vector<std::size_t>> orders;
   for (int workers : {0, 1, 3}) {
     BatchLoader loader(cache, 4, true, 11, workers);
-    EXPECT_EQ(loader.batches_per_epoch(), 6u);
+    EXPECT_EQ(loader.batches_per_epoch(), 5u);  // 18 = 4 x 4 + 2
     loader.start_epoch(2);
     std::vector<std::size_t> seen;
     BatchBuffers b;
@@ -132,14 +132,40 @@ TEST(BatchLoader, EveryEpochVisitsEverySampleOnceInASeededOrder) {
                   slot_of(cache, b.indices[s])[cache.image_floats() + 5]);
       }
     }
-    EXPECT_EQ(std::set<std::size_t>(seen.begin(), seen.end()).size(), 21u);
+    EXPECT_EQ(std::set<std::size_t>(seen.begin(), seen.end()).size(), 18u);
     orders.push_back(seen);
   }
   EXPECT_EQ(orders[0], orders[1]);
   EXPECT_EQ(orders[0], orders[2]);
   BatchLoader loader(cache, 4, true, 11, 1);
   EXPECT_NE(loader.order(2), loader.order(3));
-  EXPECT_EQ(BatchLoader(cache, 4, false, 11, 1).order(5)[20], 20u);
+  EXPECT_EQ(BatchLoader(cache, 4, false, 11, 1).order(5)[17], 17u);
+}
+
+// BatchNorm cannot train on a batch of one ("Expected more than 1 value per channel"): a
+// shuffled loader drops such a last batch, and its sample falls in another epoch's batches.
+// Unshuffled (prediction, eval mode) it is kept.
+TEST(BatchLoader, AShuffledLastBatchOfOneIsDropped) {
+  const VectorSource src = source(3, 7);
+  const SamplePreprocessor pre(small_config(), SensorRig::paper_default());
+  const SampleCache cache = SampleCache::build(src, pre, 2);
+  BatchLoader shuffled(cache, 4, true, 11, 0);
+  EXPECT_EQ(shuffled.batches_per_epoch(), 5u);
+  std::set<std::size_t> over_epochs;
+  for (int epoch = 0; epoch < 8; ++epoch) {
+    shuffled.start_epoch(static_cast<std::uint64_t>(epoch));
+    std::size_t seen = 0;
+    BatchBuffers b;
+    while (shuffled.next(b)) {
+      EXPECT_GE(b.size, 2u);
+      seen += b.size;
+      over_epochs.insert(b.indices.begin(), b.indices.begin() + static_cast<std::ptrdiff_t>(b.size));
+    }
+    EXPECT_EQ(seen, 20u);
+  }
+  EXPECT_EQ(over_epochs.size(), 21u);
+  EXPECT_EQ(BatchLoader(cache, 4, false, 11, 0).batches_per_epoch(), 6u);
+  EXPECT_EQ(BatchLoader(cache, 1, true, 11, 0).batches_per_epoch(), 21u);
 }
 
 PressureWindow ramp(int cols, double period) {

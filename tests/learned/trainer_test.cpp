@@ -9,6 +9,7 @@
 #include <torch/torch.h>
 
 #include "learned/checkpoint.hpp"
+#include "learned/zip_integrity.hpp"
 #include "learned_fixtures.hpp"
 #include "trifuse/core/error.hpp"
 
@@ -208,6 +209,39 @@ TEST(Checkpoint, ATruncatedFileIsAnErrorNamingIt) {
     EXPECT_NE(std::string(e.what()).find(cut), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_checkpoint_meta(temp_path("absent.pt")), ModelError);
+}
+
+// LibTorch does not check a record's CRC-32: a flipped bit in a weight would load as another
+// weight. The checkpoint reader checks every record, so it is an error naming the record.
+TEST(Checkpoint, AFlippedBitInAWeightIsAnErrorNamingTheRecord) {
+  Fixture f;
+  CheckpointMeta meta;
+  const std::string ck = temp_path("whole.pt");
+  Trainer(f.cfg, tiny_recipe(1), f.pre).run(f.cache, f.train, f.val, ck, false, "data", {}, meta);
+  std::string bytes;
+  {
+    std::ifstream in(ck, std::ios::binary);
+    bytes.assign((std::istreambuf_iterator<char>(in)), {});
+  }
+  EXPECT_EQ(zip_integrity_problem(bytes), "");
+  // The data of the record archive/data/3: after its local header (30 bytes, name, extra field).
+  std::size_t local = bytes.find("archive/data/3");
+  ASSERT_NE(local, std::string::npos);
+  local -= 30;
+  const auto u16 = [&](std::size_t at) { return static_cast<unsigned char>(bytes[at]) | static_cast<unsigned char>(bytes[at + 1]) << 8; };
+  const std::size_t data = local + 30 + u16(local + 26) + u16(local + 28);
+  bytes[data] = static_cast<char>(bytes[data] ^ 0x01);
+  const std::string flipped = temp_path("flipped.pt");
+  std::ofstream(flipped, std::ios::binary) << bytes;
+  try {
+    read_checkpoint_meta(flipped);
+    FAIL() << "a corrupted weight loaded";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find(flipped), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("archive/data/3 fails its CRC-32 check"), std::string::npos) << e.what();
+  }
+  TrimodalNet net(f.cfg);
+  EXPECT_THROW(load_checkpoint(flipped, net, nullptr, nullptr), ModelError);
 }
 
 }  // namespace

@@ -21,6 +21,11 @@ void replace_directory(const std::string& staging, const std::string& target);
 /// replace `target`, so the old directory is in place should that work fail too.
 void restore_interrupted_replace(const std::string& target);
 
+/// Removes the temporary files of `path` (temporary_path_for's) left by processes that no longer
+/// run: a writer killed mid-write leaves its partial temporary file, never a partial `path`.
+/// Those of live processes (another writer now) are kept. Errors are ignored.
+void remove_stale_temporaries(const std::string& path);
+
 /// A unique temporary path beside `path` (same directory, so rename() is atomic).
 std::string temporary_path_for(const std::string& path);
 

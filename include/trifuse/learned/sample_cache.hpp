@@ -85,7 +85,9 @@ class BatchLoader {
 
   /// Starts epoch `epoch` (any unfinished one is abandoned).
   void start_epoch(std::uint64_t epoch);
-  /// The next batch of the epoch into `out`; false when the epoch is over. The last may be short.
+  /// The next batch of the epoch into `out`; false when the epoch is over. The last may be short;
+  /// with shuffle (training) a last batch of a single sample is dropped (BatchNorm cannot train
+  /// on one; that sample falls elsewhere in another epoch's order).
   bool next(BatchBuffers& out);
   std::size_t batches_per_epoch() const;
   /// The sample order of `epoch`: a seeded Fisher-Yates permutation of the samples (their cache
