@@ -140,9 +140,7 @@ endif()
 if(TRIFUSE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
-if(TRIFUSE_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
-endif()
+add_subdirectory(fuzz)  # the libFuzzer targets when TRIFUSE_BUILD_FUZZERS; the checkpoint seed generator
 
 # --- install: headers, libraries, the trifuse command, a package config --------
 install(DIRECTORY include/trifuse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -14,16 +14,21 @@ build="${TRIFUSE_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 seconds="${1:-60}"
 shift || true
 
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  mkdir -p "$build"
-  CC="${CC:-clang-14}" CXX="${CXX:-clang++-14}" cmake -S "$root" -B "$build" -G Ninja \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIFUSE_BUILD_FUZZERS=ON -DTRIFUSE_WITH_TORCH=OFF \
-    -DTRIFUSE_BUILD_GEOMETRY=OFF -DBUILD_TESTING=OFF -DTRIFUSE_BUILD_BENCHMARKS=OFF \
-    >"$build.configure.log" 2>&1 || { cat "$build.configure.log" >&2; exit 1; }
-fi
+# Configured every run (cheap once cached), so a build dir made before a target was added or
+# with other options follows this script. The learned layer is on for checkpoint_fuzzer
+# (TRIFUSE_FUZZ_TORCH=OFF leaves it and that target out).
+mkdir -p "$build"
+CC="${CC:-clang-14}" CXX="${CXX:-clang++-14}" cmake -S "$root" -B "$build" -G Ninja \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIFUSE_BUILD_FUZZERS=ON -DTRIFUSE_WITH_TORCH="${TRIFUSE_FUZZ_TORCH:-ON}" \
+  -DTRIFUSE_BUILD_GEOMETRY=OFF -DBUILD_TESTING=OFF -DTRIFUSE_BUILD_BENCHMARKS=OFF \
+  >"$build.configure.log" 2>&1 || { cat "$build.configure.log" >&2; exit 1; }
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  for f in "$root"/fuzz/*_fuzzer.cpp; do targets+=("$(basename "$f" .cpp)"); done
+  for f in "$root"/fuzz/*_fuzzer.cpp; do
+    t="$(basename "$f" .cpp)"
+    [ "$t" = checkpoint_fuzzer ] && [ "${TRIFUSE_FUZZ_TORCH:-ON}" = OFF ] && continue
+    targets+=("$t")
+  done
 fi
 nice cmake --build "$build" --target "${targets[@]}"
 
@@ -41,6 +46,8 @@ for t in "${targets[@]}"; do
     *) dict=(-dict="$root/fuzz/yaml_tokens.dict") ;;
   esac
   [ -f "$root/fuzz/$t.dict" ] && dict=(-dict="$root/fuzz/$t.dict")
+  max_len=16384
+  [ "$t" = checkpoint_fuzzer ] && { dict=(); max_len=262144; }  # whole checkpoints: 95-180 kB
   left=$seconds
   runs=0
   execs=0
@@ -49,7 +56,7 @@ for t in "${targets[@]}"; do
     log="$logs/run$runs.log"
     start=$(date +%s)
     nice -n 10 "$build/fuzz/$t" "$corpus" "${dict[@]}" -max_total_time="$left" -timeout=10 \
-      -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+      -rss_limit_mb=2048 -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$artifacts/" \
       >"$log" 2>&1 || true
     n=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{s += $2} END {print s + 0}')
     execs=$((execs + n))

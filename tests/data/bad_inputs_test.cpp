@@ -28,7 +28,14 @@ struct Entry {
   std::vector<std::string> args;     ///< {input} stands for the input's path
   std::vector<std::string> expect;   ///< substrings of the command's output
   int line = 0;                      ///< of the entry in manifest.yaml
+  bool needs_learned = false;        ///< `needs: learned`: the command needs the learned layer
 };
+
+#ifdef TRIFUSE_HAS_LEARNED
+constexpr bool kHasLearned = true;
+#else
+constexpr bool kHasLearned = false;
+#endif
 
 std::vector<Entry> manifest() {
   const YAML::Node root = YAML::LoadFile(kBad + "/manifest.yaml");
@@ -39,6 +46,7 @@ std::vector<Entry> manifest() {
     e.args = n["args"].as<std::vector<std::string>>();
     e.expect = n["expect"].as<std::vector<std::string>>();
     e.line = n.Mark().line + 1;
+    e.needs_learned = n["needs"] && n["needs"].as<std::string>() == "learned";
     out.push_back(e);
   }
   return out;
@@ -69,7 +77,7 @@ TEST(BadInputs, TheManifestListsAtLeastThirtyInputsAndEveryFileOfTheCorpus) {
     EXPECT_TRUE(fs::exists(kBad + "/" + e.input)) << e.input;
     EXPECT_FALSE(e.expect.empty()) << e.input << ": say what the error must name";
   }
-  for (const char* sub : {"datasets", "configs"})
+  for (const char* sub : {"datasets", "configs", "checkpoints"})
     for (const auto& f : fs::directory_iterator(kBad + "/" + sub)) {
       const std::string rel = std::string(sub) + "/" + f.path().filename().string();
       if (rel.find("_ok_") == std::string::npos) EXPECT_TRUE(listed.count(rel)) << rel << " is not in manifest.yaml";
@@ -87,6 +95,7 @@ TEST(BadInputs, TheFixtureItselfIsSound) {
 TEST(BadInputs, EveryInputGivesAClearErrorAndExitsNonZeroWithoutACrash) {
   ASSERT_TRUE(fs::exists(TRIFUSE_CLI_PATH)) << TRIFUSE_CLI_PATH;
   for (const auto& e : manifest()) {
+    if (e.needs_learned && !kHasLearned) continue;
     SCOPED_TRACE("manifest.yaml:" + std::to_string(e.line) + ": " + e.input);
     TempDir tmp;
     std::string input = kBad + "/" + e.input;

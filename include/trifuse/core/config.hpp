@@ -195,7 +195,9 @@ class Reader {
       }
       value = std::move(out);
     } else if constexpr (std::is_same_v<T, YAML::Node>) {
-      value = YAML::Clone(n);
+      // Shared, not cloned: YAML::Clone drops the marks that let a later reader of this node
+      // (an estimator's options, through the registry) name the file's line and column.
+      value = n;
     } else {
       read_scalar(n, path, value);
     }

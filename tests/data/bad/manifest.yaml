@@ -1,6 +1,7 @@
 # The bad-input corpus: each malformed input, the trifuse command it goes through ({input}: its
 # path, for a dataset the overlay applied to a copy of tests/data/fixture; {tmp}: a fresh
-# directory; a name with _ok_ is a sound file that an entry's --set breaks), and the substrings the error output must hold (the file, and the line or key).
+# directory; a name with _ok_ is a sound file that an entry breaks: its --set, or a config that
+# uses it where it does not belong), and the substrings the error output must hold (the file, and the line or key).
 # tests/data/bad_inputs_test.cpp runs them all and also requires a non-zero exit without a crash.
 
 # --- datasets: `trifuse dataset check` -------------------------------------------------------
@@ -192,10 +193,53 @@
   expect: ["--set threads=-1", "threads: must be >= 0"]
 - input: configs/bench_estimator_bad_option.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
-  expect: ["bench_estimator_bad_option.yaml", "estimators[0].max_age_s", "got 'soon'"]
+  expect: ["bench_estimator_bad_option.yaml:9:16:", "estimators[0].max_age_s", "got 'soon'"]
 - input: configs/bench_missing_sim_config.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
   expect: ["bench_missing_sim_config.yaml", "datasets.quick.simulate", "no_such_sim.yaml"]
 - input: configs/bench_unknown_estimator.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
   expect: ["bench_unknown_estimator.yaml", "estimators[0].type", "unknown estimator type 'sonar_magic'"]
+
+# --- checkpoints: `trifuse info --checkpoint`, and a learned_net naming one (`needs: learned`:
+# skipped when the CLI was built without the learned layer) -----------------------------------
+- input: checkpoints/empty.pt
+  needs: learned
+  args: ["info", "--checkpoint", "{input}"]
+  expect: ["checkpoints/empty.pt: not a readable checkpoint", "the file is empty"]
+- input: checkpoints/text.pt
+  needs: learned
+  args: ["info", "--checkpoint", "{input}"]
+  expect: ["checkpoints/text.pt: not a readable checkpoint", "central directory"]
+- input: checkpoints/truncated.pt
+  needs: learned
+  args: ["info", "--checkpoint", "{input}"]
+  expect: ["checkpoints/truncated.pt: not a readable checkpoint"]
+- input: checkpoints/corrupt_record.pt
+  needs: learned
+  args: ["info", "--checkpoint", "{input}"]
+  expect: ["checkpoints/corrupt_record.pt: not a readable checkpoint", "fails its CRC-32 check"]
+- input: checkpoints/corrupt_weights.pt
+  needs: learned
+  args: ["info", "--checkpoint", "{input}"]
+  expect: ["checkpoints/corrupt_weights.pt: not a readable checkpoint", "record archive/data/82 fails its CRC-32 check"]
+- input: checkpoints/foreign_archive.pt
+  needs: learned
+  args: ["info", "--checkpoint", "{input}"]
+  expect: ["checkpoints/foreign_archive.pt: not a trifuse checkpoint (no meta/format)"]
+- input: configs/bench_checkpoint_other_architecture.yaml
+  needs: learned
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["checkpoints/tiny_ok_finished.pt", "NETWORK.md", "input.size_px (32 vs 112)"]
+- input: configs/bench_checkpoint_unfinished.yaml
+  needs: learned
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["checkpoints/stopped_ok_run.pt", "training did not finish (epoch 1)", "--resume"]
+- input: configs/bench_checkpoint_missing.yaml
+  needs: learned
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["checkpoints/no_such_checkpoint.pt: no such checkpoint file"]
+- input: configs/bench_checkpoint_corrupt_weights.yaml
+  needs: learned
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["checkpoints/corrupt_weights.pt: not a readable checkpoint", "record archive/data/82 fails its CRC-32 check"]
