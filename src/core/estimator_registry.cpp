@@ -30,7 +30,8 @@ std::string EstimatorRegistry::description(const std::string& type) const {
 }
 
 std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, const SensorRig& rig,
-                                                     const std::string& source, const std::string& path) const {
+                                                     const std::string& source, const std::string& path,
+                                                     std::shared_ptr<FitMemo> fit_memo) const {
   const std::string where = config::location(source, node) + ": " + (path.empty() ? "(root)" : path);
   if (!node.IsMap()) throw ConfigError({where + ": expected a mapping with a 'type' key"});
   const YAML::Node type_node = node["type"];
@@ -63,6 +64,7 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
   spec.path = path;
   spec.rig = &rig;
   spec.registry = this;
+  spec.fit_memo = std::move(fit_memo);
   return it->second.factory(spec);
 }
 

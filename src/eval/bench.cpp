@@ -41,15 +41,18 @@ struct Fleet {
 Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const OpenDataset& d, const SensorRig& rig,
                   const Split& split, int workers, const BenchProgress& progress, std::vector<FitRecord>& fits) {
   const EstimatorRegistry& registry = builtin_registry();
+  // One memo for the protocol: a pipeline's member configured like an estimator of the list is
+  // cloned from its fit (FitMemo), so the classical members fit once, not once per pipeline.
+  const auto memo = std::make_shared<FitMemo>();
   Fleet f;
   f.by_worker.resize(static_cast<std::size_t>(workers));
   for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
     const std::string path = "estimators[" + std::to_string(i) + "]";
-    auto first = registry.create(cfg.estimators[i], rig, cfg.source, path);
+    auto first = registry.create(cfg.estimators[i], rig, cfg.source, path, memo);
     FitRecord rec{first->name(), cfg.estimators[i]["type"].as<std::string>(), spec.result_name(), split.train_count()};
     const auto t0 = Clock::now();
     if (progress.begin) progress.begin("fit " + first->name() + " (" + spec.result_name() + ")", split.train_count());
-    fit_one(*first, d, split, progress);
+    fit_one(first, cfg.estimators[i], *memo, d, split, progress);
     if (progress.end) progress.end();
     for (int w = 1; w < workers; ++w) {
       auto copy = first->clone();

@@ -52,16 +52,31 @@ data::ObservationOptions observation_options(const Estimator& e, Modalities m) {
   return o;
 }
 
-void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress) {
+namespace {
+
+data::DatasetSource training_source(const Estimator& e, const OpenDataset& d, const Split& split) {
   std::vector<std::string> ids;
   std::vector<std::vector<std::size_t>> frames;
   for (const auto& c : split.train) {
     ids.push_back(d.cases[c.case_index].id());
     frames.push_back(c.frames);
   }
-  const data::DatasetSource source(*d.reader, ids, frames, observation_options(e, e.fit_modalities()));
+  return data::DatasetSource(*d.reader, ids, frames, observation_options(e, e.fit_modalities()));
+}
+
+}  // namespace
+
+void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress) {
+  const data::DatasetSource source = training_source(e, d, split);
   const ProgressSource counted(source, progress);
   e.fit(counted);
+}
+
+void fit_one(std::unique_ptr<Estimator>& e, const YAML::Node& node, FitMemo& memo, const OpenDataset& d,
+             const Split& split, const BenchProgress& progress) {
+  const data::DatasetSource source = training_source(*e, d, split);
+  const ProgressSource counted(source, progress);
+  memo.fit(e, node, counted);
 }
 
 }  // namespace trifuse::eval

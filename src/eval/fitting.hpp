@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "trifuse/core/estimator.hpp"
+#include "trifuse/core/fit_memo.hpp"
 #include "trifuse/data/case_reader.hpp"
 #include "trifuse/data/dataset_reader.hpp"
 #include "trifuse/data/observation_options.hpp"
@@ -29,5 +30,9 @@ data::ObservationOptions observation_options(const Estimator& e, Modalities m);
 
 /// Fits `e` on the training frames of `split`, reporting the first pass to `progress`.
 void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress);
+/// The same through `memo`: `e` (built from `node`) may be replaced by a clone of an estimator
+/// fitted under the same configuration on the same data.
+void fit_one(std::unique_ptr<Estimator>& e, const YAML::Node& node, FitMemo& memo, const OpenDataset& d,
+             const Split& split, const BenchProgress& progress);
 
 }  // namespace trifuse::eval

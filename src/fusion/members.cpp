@@ -20,8 +20,12 @@ Members::Members(const YAML::Node& list, const EstimatorSpec& spec, const std::s
   const std::string where = config::location(spec.source, list) + ": " + join(spec.path, key);
   if (!spec.registry) throw ConfigError({where + ": no registry to build members with"});
   if (!list.IsSequence() || list.size() == 0) throw ConfigError({where + ": must be a non-empty list of {type: ...}"});
-  for (std::size_t i = 0; i < list.size(); ++i)
-    list_.push_back(spec.registry->create(list[i], *spec.rig, spec.source, join(spec.path, key) + "[" + std::to_string(i) + "]"));
+  memo_ = spec.fit_memo;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    list_.push_back(
+        spec.registry->create(list[i], *spec.rig, spec.source, join(spec.path, key) + "[" + std::to_string(i) + "]", memo_));
+    nodes_.push_back(list[i]);
+  }
   for (const auto& e : list_)
     if (e->pressure_window() != list_.front()->pressure_window())
       throw ConfigError({where + ": members " + list_.front()->name() + " and " + e->name() +
@@ -38,7 +42,9 @@ Members Members::single(const YAML::Node& node, const EstimatorSpec& spec, const
   if (!spec.registry) throw ConfigError({where + ": no registry to build the member with"});
   if (!node.IsMap()) throw ConfigError({where + ": must be a mapping {type: ...}"});
   Members m;
-  m.list_.push_back(spec.registry->create(node, *spec.rig, spec.source, join(spec.path, key)));
+  m.memo_ = spec.fit_memo;
+  m.list_.push_back(spec.registry->create(node, *spec.rig, spec.source, join(spec.path, key), m.memo_));
+  m.nodes_.push_back(node);
   return m;
 }
 
@@ -49,7 +55,12 @@ Modalities Members::fit_modalities() const {
 }
 
 void Members::fit(const LabelledSource& train) {
-  for (auto& e : list_) e->fit(train);
+  for (std::size_t i = 0; i < list_.size(); ++i) {
+    if (memo_)
+      memo_->fit(list_[i], nodes_[i], train);
+    else
+      list_[i]->fit(train);
+  }
 }
 
 void Members::reset() {
@@ -58,6 +69,8 @@ void Members::reset() {
 
 bool Members::clone_into(Members& out) const {
   out.list_.clear();
+  out.nodes_ = nodes_;
+  out.memo_ = memo_;
   for (const auto& e : list_) {
     auto c = e->clone();
     if (!c) return false;

@@ -31,6 +31,7 @@ class Members {
   PressureWindowShape pressure_window() const;
   /// What the members need together to be fitted.
   Modalities fit_modalities() const;
+  /// Fits every member, through spec.fit_memo when the strategy was built with one.
   void fit(const LabelledSource& train);
   void reset();
   /// Copies of every member; false when one cannot be cloned.
@@ -38,6 +39,8 @@ class Members {
 
  private:
   std::vector<std::unique_ptr<Estimator>> list_;
+  std::vector<YAML::Node> nodes_;     ///< each member's config, the memo's key
+  std::shared_ptr<FitMemo> memo_;     ///< null: each member fits itself
 };
 
 /// A one-line summary of why each invalid member was invalid: "a: no echo; b: no wake".

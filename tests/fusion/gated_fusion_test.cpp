@@ -70,6 +70,29 @@ TEST(GatedFusion, FitResetAndCloneReachEveryMember) {
   EXPECT_EQ(c->name(), "gated");
 }
 
+// With a fit memo (the harness's), a member configured like an estimator fitted before on the
+// same data is cloned from that fit; the other member is fitted.
+TEST(GatedFusion, AMemberConfiguredLikeAFittedEstimatorIsNotFittedAgain) {
+  class Keyed : public LabelledSource {
+   public:
+    std::size_t size() const override { return 4; }
+    void for_each(const Visitor&) const override {}
+    std::string content_key() const override { return "four observations"; }
+  } train;
+  static EstimatorRegistry reg = testing::make_registry();
+  const auto memo = std::make_shared<FitMemo>();
+  // Block style alone, flow style among the members, keys in another order: one configuration.
+  const YAML::Node alone = config::load_string("type: scripted\nneeds: acoustic\nname: ac\n", "test.yaml");
+  auto ac = reg.create(alone, SensorRig::paper_default(), "test.yaml", "", memo);
+  memo->fit(ac, alone, train);
+  const YAML::Node pipeline = config::load_string(
+      "type: gated\nmembers:\n  - {type: scripted, name: cam, needs: camera}\n  - {type: scripted, name: ac, needs: acoustic}\n",
+      "test.yaml");
+  auto g = reg.create(pipeline, SensorRig::paper_default(), "test.yaml", "", memo);
+  g->fit(train);
+  EXPECT_EQ(memo->reused(), 1);
+}
+
 TEST(GatedFusion, MembersAreValidatedWithTheirPath) {
   try {
     make("type: gated\nmembers:\n  - {type: scripted, name: cam, nedds: camera}\n");

@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "trifuse/core/estimator.hpp"
+#include "trifuse/core/fit_memo.hpp"
 #include "trifuse/core/sensor_rig.hpp"
 
 namespace trifuse {
@@ -28,6 +29,8 @@ struct EstimatorSpec {
   const SensorRig* rig = nullptr;
   /// The registry that is building this estimator: strategies build their members through it.
   const EstimatorRegistry* registry = nullptr;
+  /// Where strategies fit their members (null: each member fits itself); passed on to them.
+  std::shared_ptr<FitMemo> fit_memo;
 };
 
 /// Maps type names to factories. Layers register their estimators explicitly
@@ -52,8 +55,10 @@ class EstimatorRegistry {
   /// Builds the estimator the node describes: `{type: T, name: N (optional), ...options}`.
   /// Throws ConfigError naming the file and key path when `type` is missing or unknown (the
   /// message lists the known types) or when the factory rejects the options.
+  /// `fit_memo` reaches the strategies' members, so that a member configured like an estimator
+  /// fitted before on the same data is cloned from it instead of fitted again.
   std::unique_ptr<Estimator> create(const YAML::Node& node, const SensorRig& rig, const std::string& source,
-                                    const std::string& path = "") const;
+                                    const std::string& path = "", std::shared_ptr<FitMemo> fit_memo = nullptr) const;
 
  private:
   struct Entry {

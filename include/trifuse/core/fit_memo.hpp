@@ -1,0 +1,41 @@
+// FitMemo: estimators already fitted, by (configuration, training data). A fusion pipeline's
+// member configured exactly like an estimator fitted before on the same data gets a clone of
+// that one instead of fitting again; the harness shares one memo across a protocol's estimators,
+// so the main job fits each classical member once, not once per pipeline.
+//
+// The key is the estimator's YAML node (its content: style, key order and anchors aside) and the
+// training source's content_key(): equal nodes build equal estimators (same registry, rig and
+// config file), and equal content keys deliver equal data, so the clone is the estimator
+// fitting would have made. A source without a
+// content key, or an estimator that cannot clone, is simply fitted.
+//
+// Threads: fit() may be called from several threads; an entry is filled once.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "trifuse/core/estimator.hpp"
+#include "trifuse/core/labelled_source.hpp"
+
+namespace trifuse {
+
+class FitMemo {
+ public:
+  /// Fits `estimator` (built from `node`) on `train`, or replaces it by a clone of the estimator
+  /// fitted under the same key before.
+  void fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node, const LabelledSource& train);
+  /// How many fits were answered from the memo.
+  int reused() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<Estimator>> fitted_;
+  int reused_ = 0;
+};
+
+}  // namespace trifuse
