@@ -41,6 +41,10 @@ std::vector<Problem> ProtocolSpec::validate() const {
   p.require(holdout_period >= 2, "holdout_period", "must be >= 2 (got " + std::to_string(holdout_period) + ")");
   p.require(holdout_phase >= 0 && holdout_phase < holdout_period, "holdout_phase", "must be in [0, holdout_period)");
   p.require(max_test_frames_per_case >= 0, "max_test_frames_per_case", "must be >= 0");
+  p.require(test_locations == "all" || test_locations == "held_out", "test_locations",
+            "must be all or held_out (got '" + test_locations + "')");
+  p.require(test_locations == "all" || type == "offgrid" || type == "pool_to_river", "test_locations",
+            "held_out applies to offgrid and pool_to_river");
   return p.take();
 }
 

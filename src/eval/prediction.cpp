@@ -32,6 +32,16 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+// "<code>: <words>" (code: trifuse::to_string(InvalidReason), e.g. "bad_input: ..."), so a
+// script can split a run's invalid rows by cause without parsing the words.
+std::string invalid_reason_field(const Estimate& e) {
+  return std::string(to_string(e.reason)) + ": " + e.invalid_reason;
+}
+
+}  // namespace
+
 std::string prediction_csv_row(const Prediction& p) {
   const Estimate& e = p.estimate;
   const bool v = e.valid;
@@ -46,7 +56,7 @@ std::string prediction_csv_row(const Prediction& p) {
   s += num(v ? e.direction_prob[0] : nan) + "," + num(v ? e.direction_prob[1] : nan) + "," +
        num(v ? e.direction_prob[2] : nan) + "," + num(v ? e.d : nan) + ",";
   s += num(e.timings.total_ms) + "," + std::to_string(p.beams_seeing) + "," + num(p.in_view) + "," +
-       csv_field(v ? std::string() : e.invalid_reason);
+       csv_field(v ? std::string() : invalid_reason_field(e));
   return s;
 }
 

@@ -81,15 +81,23 @@ Split blocked_split(const ProtocolSpec& spec, const std::vector<data::CaseReader
   return s;
 }
 
-Split unseen_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& cases) {
+// Which cases sit at a location the unseen_locations pattern holds out (a diagonal of the grid).
+std::vector<bool> held_out_locations(const ProtocolSpec& spec, const std::vector<data::CaseReader>& cases) {
   const auto loc = location_indices(cases);
+  std::vector<bool> out(cases.size());
+  for (std::size_t c = 0; c < cases.size(); ++c)
+    out[c] = (loc[c].first + loc[c].second) % spec.holdout_period == spec.holdout_phase;
+  return out;
+}
+
+Split unseen_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& cases) {
+  const auto held_out = held_out_locations(spec, cases);
   Split s;
   for (std::size_t c = 0; c < cases.size(); ++c) {
     std::vector<std::size_t> all(cases[c].frame_count());
     std::iota(all.begin(), all.end(), std::size_t{0});
     if (all.empty()) continue;
-    const bool held_out = (loc[c].first + loc[c].second) % spec.holdout_period == spec.holdout_phase;
-    if (held_out)
+    if (held_out[c])
       s.test.push_back({c, subsample(all, spec.max_test_frames_per_case)});
     else
       s.train.push_back({c, all});
@@ -114,9 +122,14 @@ Split make_cross_split(const ProtocolSpec& spec, const std::vector<data::CaseRea
   if (spec.type != "faults") {
     for (std::size_t c = 0; c < train_cases.size(); ++c)
       if (train_cases[c].frame_count()) s.train.push_back({c, all_frames(train_cases[c])});
+    std::vector<bool> tested(test_cases.size(), true);
+    if (spec.test_locations == "held_out") tested = held_out_locations(spec, test_cases);
     for (std::size_t c = 0; c < test_cases.size(); ++c)
-      if (test_cases[c].frame_count())
+      if (tested[c] && test_cases[c].frame_count())
         s.test.push_back({c, subsample(all_frames(test_cases[c]), spec.max_test_frames_per_case)});
+    if (s.test.empty())
+      throw ConfigError({"protocol " + spec.result_name() + ": no case of the test dataset is held out by the pattern (period " +
+                         std::to_string(spec.holdout_period) + ", phase " + std::to_string(spec.holdout_phase) + ")"});
     return s;
   }
   // faults: the paper's split on the clean data; each test side moves to its faulty twin.

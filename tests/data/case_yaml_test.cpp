@@ -10,12 +10,6 @@ namespace {
 
 using namespace trifuse::data::testing;
 
-std::string all_text(const std::vector<DataProblem>& ps) {
-  std::string s;
-  for (const auto& p : ps) s += p.to_string() + "\n";
-  return s;
-}
-
 class CaseYamlTest : public ::testing::Test {
  protected:
   void SetUp() override {

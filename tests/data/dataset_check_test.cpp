@@ -11,12 +11,6 @@ namespace {
 
 using namespace trifuse::data::testing;
 
-std::string all_text(const std::vector<DataProblem>& ps) {
-  std::string s;
-  for (const auto& p : ps) s += p.to_string() + "\n";
-  return s;
-}
-
 class DatasetCheckTest : public ::testing::Test {
  protected:
   void SetUp() override { write_small_dataset(tmp_.str(), ImageFormat::kJpeg); }

@@ -15,11 +15,19 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "trifuse/data/data_problem.hpp"
 #include "trifuse/data/dataset_writer.hpp"
 
 namespace trifuse::data::testing {
 
 namespace fs = std::filesystem;
+
+/// Every problem of a check, one a line (a test's failure message).
+inline std::string all_text(const std::vector<DataProblem>& ps) {
+  std::string s;
+  for (const auto& p : ps) s += p.to_string() + "\n";
+  return s;
+}
 
 /// A fresh directory under the system temp dir, removed at destruction.
 class TempDir {

@@ -81,5 +81,34 @@ TEST(Protocol, UnseenLocationsHoldOutWholeLocations) {
   EXPECT_THROW(make_split(spec, cases, 1, 32.0), ConfigError);  // leaves no test location
 }
 
+// offgrid with test_locations: held_out trains on every case of one dataset and tests exactly the
+// cases unseen_locations holds out of the other, so the two protocols' scores compare.
+TEST(Protocol, CrossDatasetHeldOutTestsTheCasesUnseenLocationsHoldsOut) {
+  const data::DatasetReader reader(testing::small_dataset_dir());
+  const auto cases = open_all(reader);
+  ProtocolSpec unseen;
+  unseen.type = "unseen_locations";
+  const Split u = make_split(unseen, cases, 1, 32.0);
+  ProtocolSpec cross;
+  cross.type = "offgrid";
+  cross.test_dataset = "grid";
+  cross.test_locations = "held_out";
+  EXPECT_TRUE(cross.validate().empty());
+  const Split s = make_cross_split(cross, cases, cases, 1);
+  EXPECT_EQ(s.train.size(), cases.size());
+  ASSERT_EQ(s.test.size(), u.test.size());
+  for (std::size_t i = 0; i < s.test.size(); ++i) {
+    EXPECT_EQ(s.test[i].case_index, u.test[i].case_index);
+    EXPECT_EQ(s.test[i].frames, u.test[i].frames);
+  }
+  cross.test_locations = "all";
+  EXPECT_EQ(make_cross_split(cross, cases, cases, 1).test.size(), cases.size());
+  cross.test_locations = "some";
+  EXPECT_FALSE(cross.validate().empty());
+  ProtocolSpec paper;
+  paper.test_locations = "held_out";
+  EXPECT_FALSE(paper.validate().empty()) << "held_out is for the cross-dataset protocols";
+}
+
 }  // namespace
 }  // namespace trifuse::eval

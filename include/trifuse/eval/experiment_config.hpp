@@ -46,6 +46,10 @@ struct ProtocolSpec {
   int holdout_period = 3;        ///< unseen_locations: test locations have (ix + iy) % period == phase
   int holdout_phase = 0;
   int max_test_frames_per_case = 0;  ///< 0: every test frame; else an even subsample (quick runs)
+  /// offgrid, pool_to_river: which cases of the test dataset are tested: `all`, or `held_out`,
+  /// the locations unseen_locations holds out (holdout_period, holdout_phase), so a network
+  /// trained on offgrid data is scored on the very cases unseen_locations scores.
+  std::string test_locations = "all";
 
   /// The name results carry.
   std::string result_name() const;
@@ -64,6 +68,7 @@ struct ProtocolSpec {
     v("holdout_period", holdout_period, "unseen_locations: every period-th location on a diagonal pattern is held out");
     v("holdout_phase", holdout_phase, "unseen_locations: which diagonal (0 .. period-1)");
     v("max_test_frames_per_case", max_test_frames_per_case, "0 = all; else an even subsample of each case's test frames");
+    v("test_locations", test_locations, "offgrid, pool_to_river: all | held_out (the locations unseen_locations holds out)");
   }
 };
 

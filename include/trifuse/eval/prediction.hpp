@@ -33,7 +33,8 @@ struct Prediction {
 
 /// The exact header of predictions.csv (docs/benchmark.md).
 extern const char* const kPredictionsHeader;
-/// One CSV line (no newline) for `p`.
+/// One CSV line (no newline) for `p`. An invalid row's invalid_reason is "<code>: <words>", the code
+/// being to_string(InvalidReason) (bad_input, not_detected, ...).
 std::string prediction_csv_row(const Prediction& p);
 /// The whole file: header and rows.
 std::string predictions_csv(const std::vector<Prediction>& rows);
