@@ -32,6 +32,8 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 nice cmake --build "$build" --target "${targets[@]}"
 
+# LibTorch's own leaks on a broken archive (fuzz/lsan_suppressions.txt says which).
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$root/fuzz/lsan_suppressions.txt"
 summary="$build/fuzz-summary.tsv"
 printf 'target\tseconds\texecutions\tcrash_inputs\tcorpus_files\n' >"$summary"
 for t in "${targets[@]}"; do

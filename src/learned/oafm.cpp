@@ -56,7 +56,8 @@ std::optional<BeamBoundsPx> project_cross_section(const Ranger& ranger, double r
                                                   const Eigen::Isometry3d& T_head_optical, int rim_samples) {
   if (!std::isfinite(range_m) || range_m <= 0 || rim_samples < 3) return std::nullopt;
   const Eigen::Vector3d axis = ranger.axis_head();
-  const auto [e1, e2] = orthonormal_basis(axis);
+  const auto [b1, b2] = orthonormal_basis(axis);
+  const Eigen::Vector3d e1 = b1, e2 = b2;  // named copies: clang 14 cannot capture a structured binding
   const Eigen::Vector3d centre = ranger.position_head_m + range_m * axis;
   const double radius = range_m * std::tan(ranger.half_angle_deg * kPi / 180.0);
   const Eigen::Isometry3d T_optical_head = T_head_optical.inverse();
