@@ -49,16 +49,21 @@ void FitMemo::fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node,
   std::string key;
   canonical(node, key);
   key += "\n--- trained on ---\n" + data;
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (const auto it = fitted_.find(key); it != fitted_.end()) {
-    if (auto copy = it->second->clone()) {
-      estimator = std::move(copy);
-      ++reused_;
-      return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto it = fitted_.find(key); it != fitted_.end()) {
+      if (auto copy = it->second->clone()) {
+        estimator = std::move(copy);
+        ++reused_;
+        return;
+      }
     }
   }
+  // Fitted without the lock: a pipeline's fit comes back here for its members.
   estimator->fit(train);
-  if (auto copy = estimator->clone()) fitted_[key] = std::move(copy);
+  auto copy = estimator->clone();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (copy) fitted_.emplace(key, std::move(copy));
 }
 
 int FitMemo::reused() const {

@@ -89,7 +89,9 @@ TEST(GatedFusion, AMemberConfiguredLikeAFittedEstimatorIsNotFittedAgain) {
       "type: gated\nmembers:\n  - {type: scripted, name: cam, needs: camera}\n  - {type: scripted, name: ac, needs: acoustic}\n",
       "test.yaml");
   auto g = reg.create(pipeline, SensorRig::paper_default(), "test.yaml", "", memo);
-  g->fit(train);
+  // Through the memo, as the harness fits it: the pipeline's fit comes back to the memo for its
+  // members (this deadlocked while the memo held its lock during a fit).
+  memo->fit(g, pipeline, train);
   EXPECT_EQ(memo->reused(), 1);
 }
 

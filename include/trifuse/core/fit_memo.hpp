@@ -9,7 +9,8 @@
 // fitting would have made. A source without a
 // content key, or an estimator that cannot clone, is simply fitted.
 //
-// Threads: fit() may be called from several threads; an entry is filled once.
+// Threads: fit() may be called from several threads, and from inside a fit (a pipeline fitted
+// through the memo fits its members through it): the lock is never held while fitting.
 #pragma once
 
 #include <map>
