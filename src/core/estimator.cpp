@@ -46,7 +46,8 @@ Estimate Estimator::estimate(const Observation& obs) {
     }
   }
   e.timings.total_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() +
+      e.timings.recalled_ms;
   return e;
 }
 

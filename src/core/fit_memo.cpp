@@ -40,11 +40,11 @@ void canonical(const YAML::Node& n, std::string& out) {
 
 }  // namespace
 
-void FitMemo::fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node, const LabelledSource& train) {
+std::string FitMemo::fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node, const LabelledSource& train) {
   const std::string data = train.content_key();
   if (data.empty()) {
     estimator->fit(train);
-    return;
+    return {};
   }
   std::string key;
   canonical(node, key);
@@ -55,7 +55,7 @@ void FitMemo::fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node,
       if (auto copy = it->second->clone()) {
         estimator = std::move(copy);
         ++reused_;
-        return;
+        return key;
       }
     }
   }
@@ -64,6 +64,7 @@ void FitMemo::fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node,
   auto copy = estimator->clone();
   std::lock_guard<std::mutex> lock(mutex_);
   if (copy) fitted_.emplace(key, std::move(copy));
+  return key;
 }
 
 int FitMemo::reused() const {

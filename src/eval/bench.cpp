@@ -36,6 +36,8 @@ struct Fleet {
   std::vector<std::vector<std::unique_ptr<Estimator>>> by_worker;  // [worker][estimator]
   std::vector<bool> range_only;
   std::vector<std::string> names;
+  std::shared_ptr<FitMemo> memo;
+  std::vector<std::string> keys;  // each estimator's fit key; empty: its estimates are not shared
 };
 
 Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const OpenDataset& d, const SensorRig& rig,
@@ -45,6 +47,7 @@ Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const O
   // cloned from its fit (FitMemo), so the classical members fit once, not once per pipeline.
   const auto memo = std::make_shared<FitMemo>();
   Fleet f;
+  f.memo = memo;
   f.by_worker.resize(static_cast<std::size_t>(workers));
   for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
     const std::string path = "estimators[" + std::to_string(i) + "]";
@@ -52,7 +55,8 @@ Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const O
     FitRecord rec{first->name(), cfg.estimators[i]["type"].as<std::string>(), spec.result_name(), split.train_count()};
     const auto t0 = Clock::now();
     if (progress.begin) progress.begin("fit " + first->name() + " (" + spec.result_name() + ")", split.train_count());
-    fit_one(first, cfg.estimators[i], *memo, d, split, progress);
+    const std::string key = fit_one(first, cfg.estimators[i], *memo, d, split, progress);
+    f.keys.push_back(cfg.eval.share_member_estimates ? key : std::string());
     if (progress.end) progress.end();
     for (int w = 1; w < workers; ++w) {
       auto copy = first->clone();
@@ -72,9 +76,10 @@ Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const O
   return f;
 }
 
-// Runs every estimator of `worker` on one test case, in time order, after a reset.
-std::vector<std::vector<Prediction>> run_case(std::vector<std::unique_ptr<Estimator>>& worker, const OpenDataset& d,
-                                              const CaseFrames& cf, const std::string& protocol,
+// Runs every estimator of `worker` on one test case, in time order, after a reset. Each estimate
+// is recorded in the fleet's EstimateMemo, where a later pipeline's member fitted like it finds it.
+std::vector<std::vector<Prediction>> run_case(std::vector<std::unique_ptr<Estimator>>& worker, const Fleet& fleet,
+                                              const OpenDataset& d, const CaseFrames& cf, const std::string& protocol,
                                               const EvalOptions& eval, const BenchProgress& progress) {
   const data::CaseReader& cr = d.cases[cf.case_index];
   const CaseNoise& noise = d.noise[cf.case_index];
@@ -111,7 +116,9 @@ std::vector<std::vector<Prediction>> run_case(std::vector<std::unique_ptr<Estima
     for (std::size_t e = 0; e < worker.size(); ++e) {
       Prediction p = base;
       p.estimator = worker[e]->name();
-      p.estimate = worker[e]->estimate(by_window.at(worker[e]->pressure_window()));
+      const Observation& seen = by_window.at(worker[e]->pressure_window());
+      p.estimate = worker[e]->estimate(seen);
+      fleet.memo->estimates().record(fleet.keys[e], seen, p.estimate);
       p.estimate.timings.stages_ms.clear();
       out[e].push_back(std::move(p));
     }
@@ -131,7 +138,7 @@ std::vector<Prediction> run_test(Fleet& fleet, const OpenDataset& d, const Split
   auto work = [&](std::size_t w) {
     try {
       for (std::size_t i = next++; i < n_cases; i = next++)
-        by_case[i] = run_case(fleet.by_worker[w], d, split.test[i], protocol, eval, progress);
+        by_case[i] = run_case(fleet.by_worker[w], fleet, d, split.test[i], protocol, eval, progress);
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex);
       if (!error) error = std::current_exception();
@@ -223,6 +230,11 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
     std::vector<Prediction> preds = run_test(fleet, t, split, protocol, cfg.eval, progress);
     if (progress.end) progress.end();
     add_results(result, preds, fleet, protocol, cfg);
+    const long recalled = fleet.memo->estimates().recalled();
+    result.recalled_estimates += recalled;
+    if (recalled > 0)
+      spdlog::info("protocol {}: {} pipeline member estimates recalled from the listed estimators, not recomputed",
+                   protocol, recalled);
     for (auto& p : preds) result.predictions.push_back(std::move(p));
   }
   result.wall_s = seconds_since(t0);

@@ -72,11 +72,11 @@ void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const Bench
   e.fit(counted);
 }
 
-void fit_one(std::unique_ptr<Estimator>& e, const YAML::Node& node, FitMemo& memo, const OpenDataset& d,
+std::string fit_one(std::unique_ptr<Estimator>& e, const YAML::Node& node, FitMemo& memo, const OpenDataset& d,
              const Split& split, const BenchProgress& progress) {
   const data::DatasetSource source = training_source(*e, d, split);
   const ProgressSource counted(source, progress);
-  memo.fit(e, node, counted);
+  return memo.fit(e, node, counted);
 }
 
 }  // namespace trifuse::eval

@@ -31,8 +31,8 @@ data::ObservationOptions observation_options(const Estimator& e, Modalities m);
 /// Fits `e` on the training frames of `split`, reporting the first pass to `progress`.
 void fit_one(Estimator& e, const OpenDataset& d, const Split& split, const BenchProgress& progress);
 /// The same through `memo`: `e` (built from `node`) may be replaced by a clone of an estimator
-/// fitted under the same configuration on the same data.
-void fit_one(std::unique_ptr<Estimator>& e, const YAML::Node& node, FitMemo& memo, const OpenDataset& d,
+/// fitted under the same configuration on the same data. Returns the memo's key of the fit.
+std::string fit_one(std::unique_ptr<Estimator>& e, const YAML::Node& node, FitMemo& memo, const OpenDataset& d,
              const Split& split, const BenchProgress& progress);
 
 }  // namespace trifuse::eval

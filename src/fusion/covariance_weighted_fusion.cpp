@@ -66,12 +66,12 @@ std::unique_ptr<Estimator> CovarianceWeightedFusion::clone() const {
   return m ? std::unique_ptr<Estimator>(new CovarianceWeightedFusion(*this, std::move(m))) : nullptr;
 }
 
-Estimate CovarianceWeightedFusion::estimate_impl(const Observation& obs) {
+Estimate CovarianceWeightedFusion::fuse(const Observation& obs) {
   std::vector<std::pair<std::string, Estimate>> all;
   std::vector<WeightedPosition> items;
   std::vector<std::size_t> item_member;
   for (std::size_t i = 0; i < members().size(); ++i) {
-    Estimate e = members()[i].estimate(obs);
+    Estimate e = members().estimate(i, obs);
     if (e.valid && !is_finite_spd(e.covariance_m2)) e = Estimate::invalid("covariance is not finite SPD", InvalidReason::kInternalError);
     if (e.valid) {
       items.push_back({e.position_world_m, e.covariance_m2});

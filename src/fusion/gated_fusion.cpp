@@ -22,11 +22,11 @@ std::unique_ptr<Estimator> GatedFusion::clone() const {
   return m ? std::unique_ptr<Estimator>(new GatedFusion(*this, std::move(m))) : nullptr;
 }
 
-Estimate GatedFusion::estimate_impl(const Observation& obs) {
+Estimate GatedFusion::fuse(const Observation& obs) {
   std::vector<std::pair<std::string, Estimate>> tried;
   for (std::size_t i = 0; i < members().size(); ++i) {
     Estimator& m = members()[i];
-    Estimate e = m.estimate(obs);
+    Estimate e = members().estimate(i, obs);
     if (e.valid && options_.require_covariance && !is_finite_spd(e.covariance_m2)) {
       e = Estimate::invalid("covariance is not finite SPD", InvalidReason::kInternalError);
     }

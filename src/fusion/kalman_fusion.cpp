@@ -19,12 +19,19 @@ std::vector<Problem> KalmanFusionOptions::validate() const {
   p.require(timeouts.camera_s >= 0, "timeouts.camera_s", "must be >= 0");
   p.require(timeouts.acoustic_s >= 0, "timeouts.acoustic_s", "must be >= 0");
   p.require(timeouts.pressure_s >= 0, "timeouts.pressure_s", "must be >= 0");
+  p.require(adaptive_noise.window >= 0 && adaptive_noise.window <= 100000, "adaptive_noise.window",
+            "must be in [0, 100000] (got " + std::to_string(adaptive_noise.window) + ")");
+  p.require(std::isfinite(adaptive_noise.min_scale) && adaptive_noise.min_scale > 0, "adaptive_noise.min_scale",
+            "must be > 0 (got " + format_number(adaptive_noise.min_scale) + ")");
+  p.require(std::isfinite(adaptive_noise.max_scale) && adaptive_noise.max_scale >= adaptive_noise.min_scale,
+            "adaptive_noise.max_scale", "must be finite and >= min_scale (got " + format_number(adaptive_noise.max_scale) + ")");
   return p.take();
 }
 
 namespace {
 ConstantVelocityFilter::Options filter_options(const KalmanFusionOptions& o) {
-  return {o.accel_sd_mps2, o.initial_velocity_sd_mps, o.gate_chi2};
+  return {o.accel_sd_mps2, o.initial_velocity_sd_mps, o.gate_chi2, o.adaptive_noise.window,
+          o.adaptive_noise.min_scale, o.adaptive_noise.max_scale};
 }
 }  // namespace
 
@@ -92,7 +99,7 @@ Estimate KalmanFusion::output(const Estimate& m) const {
   return e;
 }
 
-Estimate KalmanFusion::estimate_impl(const Observation& obs) {
+Estimate KalmanFusion::fuse(const Observation& obs) {
   if (!std::isfinite(obs.t_s)) return Estimate::invalid("observation time is not finite", InvalidReason::kBadInput);
   if (started_ && obs.t_s < last_t_s_) {
     reset();
@@ -105,7 +112,7 @@ Estimate KalmanFusion::estimate_impl(const Observation& obs) {
   const auto d = direction_;
   for (std::size_t k = 0; k < 3; ++k) direction_[k] = stay * d[k] + move * (d[(k + 1) % 3] + d[(k + 2) % 3]);
 
-  const Estimate m = member().estimate(obs);
+  const Estimate m = members().estimate(0, obs);
   filter_.predict(obs.t_s);
   const bool usable = m.valid && is_finite_spd(m.covariance_m2) && m.position_world_m.allFinite();
   if (usable) accept(obs, m);

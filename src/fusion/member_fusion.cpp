@@ -14,6 +14,13 @@ PressureWindowShape MemberFusion::pressure_window() const { return members_->pre
 void MemberFusion::fit(const LabelledSource& train) { members_->fit(train); }
 void MemberFusion::reset() { members_->reset(); }
 
+Estimate MemberFusion::estimate_impl(const Observation& obs) {
+  members_->take_recalled_ms();  // nothing left over from a call that threw
+  Estimate e = fuse(obs);
+  e.timings.recalled_ms = members_->take_recalled_ms();
+  return e;
+}
+
 std::unique_ptr<Members> MemberFusion::clone_members() const {
   auto m = std::make_unique<Members>();
   if (!members_->clone_into(*m)) return nullptr;

@@ -55,12 +55,31 @@ Modalities Members::fit_modalities() const {
 }
 
 void Members::fit(const LabelledSource& train) {
+  keys_.assign(list_.size(), std::string());
   for (std::size_t i = 0; i < list_.size(); ++i) {
     if (memo_)
-      memo_->fit(list_[i], nodes_[i], train);
+      keys_[i] = memo_->fit(list_[i], nodes_[i], train);
     else
       list_[i]->fit(train);
   }
+}
+
+Estimate Members::estimate(std::size_t i, const Observation& obs) {
+  if (memo_ && i < keys_.size()) {
+    if (auto e = memo_->estimates().find(keys_[i], obs)) {
+      recalled_ms_ += e->timings.total_ms;
+      return std::move(*e);
+    }
+  }
+  Estimate e = list_[i]->estimate(obs);
+  recalled_ms_ += e.timings.recalled_ms;  // a member that is itself a pipeline recalled some
+  return e;
+}
+
+double Members::take_recalled_ms() {
+  const double t = recalled_ms_;
+  recalled_ms_ = 0.0;
+  return t;
 }
 
 void Members::reset() {
@@ -71,6 +90,7 @@ bool Members::clone_into(Members& out) const {
   out.list_.clear();
   out.nodes_ = nodes_;
   out.memo_ = memo_;
+  out.keys_ = keys_;
   for (const auto& e : list_) {
     auto c = e->clone();
     if (!c) return false;

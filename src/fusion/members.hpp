@@ -33,6 +33,12 @@ class Members {
   Modalities fit_modalities() const;
   /// Fits every member, through spec.fit_memo when the strategy was built with one.
   void fit(const LabelledSource& train);
+  /// Member i's estimate of `obs`: recalled from the memo's EstimateMemo when an estimator fitted
+  /// under the same key already made it (the harness records the listed estimators'), else
+  /// computed. The time of recalled work accumulates for take_recalled_ms().
+  Estimate estimate(std::size_t i, const Observation& obs);
+  /// The recalled members' time since the last call [ms], for the strategy's own timings.
+  double take_recalled_ms();
   void reset();
   /// Copies of every member; false when one cannot be cloned.
   bool clone_into(Members& out) const;
@@ -41,6 +47,8 @@ class Members {
   std::vector<std::unique_ptr<Estimator>> list_;
   std::vector<YAML::Node> nodes_;     ///< each member's config, the memo's key
   std::shared_ptr<FitMemo> memo_;     ///< null: each member fits itself
+  std::vector<std::string> keys_;     ///< each member's fit key in memo_ (empty: not shared)
+  double recalled_ms_ = 0.0;
 };
 
 /// A one-line summary of why each invalid member was invalid: "a: no echo; b: no wake".

@@ -147,7 +147,7 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   const double sigma = sigma_m(range_m, cal);
   const double gate = gate_m + options_.association_gate_sigma * sigma;
   const HeadingAxes axes(heading);
-  const double aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), heading);
+  double aspect = NAN;  // needed only once a part is inside the cone
   std::optional<EchoAssociation> best;
   double best_err = gate;
   double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind
@@ -157,6 +157,7 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
     const double model = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     if (cos_off_axis(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) < b.cos_outer_edge) continue;
     double& c = corr[is_body_part(part) ? 0 : 1];
+    if (std::isnan(aspect)) aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), heading);
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
     const double corrected = range_m - c;
     const double err = std::abs(corrected - model);

@@ -79,11 +79,13 @@ int count_associated(const std::vector<std::optional<EchoAssociation>>& a) {
 
 }  // namespace
 
-// Starting points: along each candidate echo's beam at a spread of bearings, and the forward
-// intersection of every pair of range circles (horizontal ranges, a typical echo offset added).
-std::vector<Eigen::Vector2d> seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
-                                   const std::vector<EchoClass>& classes) {
-  std::vector<Eigen::Vector2d> out;
+// Starting points: a sweep over bearing at the median horizontal range (from the middle of the
+// hearing rangers, across the union of their cones: the range is well determined, the bearing is
+// not), and the forward intersection of every pair of range circles (horizontal ranges, a typical
+// echo offset added).
+SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
+                             const std::vector<EchoClass>& classes) {
+  SeedPositions out;
   std::vector<std::size_t> cand;
   std::vector<double> rh(classes.size(), 0.0);
   const double offset = 0.25 * model.options().hull.hull_diameter_m;
@@ -96,23 +98,19 @@ std::vector<Eigen::Vector2d> seed_positions(const AcousticEchoModel& model, cons
     cand.push_back(i);
   }
   if (cand.empty()) return out;
-  // A sweep over bearing at the median horizontal range, from the middle of the hearing rangers,
-  // across the union of their cones: the range is well determined, the bearing is not.
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   std::vector<double> r_sorted;
-  double lo = 1e9, hi = -1e9;
+  out.lo_rad = 1e9;
+  out.hi_rad = -1e9;
   for (std::size_t i : cand) {
     const AcousticBeam& b = model.beams()[i];
-    centre += b.origin_world_m.head<2>() / static_cast<double>(cand.size());
+    out.centre += b.origin_world_m.head<2>() / static_cast<double>(cand.size());
     r_sorted.push_back(rh[i]);
     const double yaw = std::atan2(b.axis_world.x(), b.axis_world.y());
-    lo = std::min(lo, yaw - b.half_angle_rad);
-    hi = std::max(hi, yaw + b.half_angle_rad);
+    out.lo_rad = std::min(out.lo_rad, yaw - b.half_angle_rad);
+    out.hi_rad = std::max(out.hi_rad, yaw + b.half_angle_rad);
   }
   std::sort(r_sorted.begin(), r_sorted.end());
-  const double r = r_sorted[r_sorted.size() / 2];
-  const double step = model.options().seed_step_deg * M_PI / 180.0;
-  for (double a = lo; a <= hi + 1e-9; a += step) out.emplace_back(centre + r * Eigen::Vector2d(std::sin(a), std::cos(a)));
+  out.radius_m = r_sorted[r_sorted.size() / 2];
   for (std::size_t p = 0; p < cand.size(); ++p)
     for (std::size_t q = p + 1; q < cand.size(); ++q) {
       const auto& bi = model.beams()[cand[p]];
@@ -129,8 +127,20 @@ std::vector<Eigen::Vector2d> seed_positions(const AcousticEchoModel& model, cons
       const double h = std::sqrt(h2);
       // Keep the intersection on the side the beams look to.
       const Eigen::Vector2d fwd = (bi.axis_world + bj.axis_world).head<2>();
-      out.push_back(n.dot(fwd) >= 0 ? Eigen::Vector2d(m + h * n) : Eigen::Vector2d(m - h * n));
+      out.points.push_back(n.dot(fwd) >= 0 ? Eigen::Vector2d(m + h * n) : Eigen::Vector2d(m - h * n));
     }
+  return out;
+}
+
+Eigen::Vector2d SeedPositions::at(double a_rad) const {
+  return centre + radius_m * Eigen::Vector2d(std::sin(a_rad), std::cos(a_rad));
+}
+
+std::vector<Eigen::Vector2d> SeedPositions::all(double step_rad) const {
+  std::vector<Eigen::Vector2d> out;
+  if (radius_m > 0)
+    for (double a = lo_rad; a <= hi_rad + 1e-9; a += step_rad) out.push_back(at(a));
+  out.insert(out.end(), points.begin(), points.end());
   return out;
 }
 
@@ -216,31 +226,73 @@ HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal
 
 }  // namespace
 
+namespace {
+
+// A seed scored for one heading, after one radial step: moved by the mean residual of its
+// echoes, toward or away from them, when that scores better. Empty when fewer than 2 echoes fit.
+std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const AcousticCalibration& cal,
+                                      const Eigen::VectorXd& ranges, const std::vector<EchoClass>& classes,
+                                      double heading, const Eigen::Vector2d& s) {
+  HeadingFit f;
+  f.heading_rad = heading;
+  f.xy = s;
+  f.score = score_pose(model, cal, ranges, classes, s, heading, &f.association);
+  const int n = count_associated(f.association);
+  if (n < 2) return std::nullopt;
+  double mean = 0.0;
+  Eigen::Vector2d away = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < f.association.size(); ++i) {
+    if (!f.association[i]) continue;
+    mean += (f.association[i]->corrected_range_m - f.association[i]->model_range_m) / n;
+    away += (s - model.beams()[i].origin_world_m.head<2>()).normalized();
+  }
+  HeadingFit g = f;
+  g.xy = s + mean * away.normalized();
+  g.score = score_pose(model, cal, ranges, classes, g.xy, heading, &g.association);
+  if (count_associated(g.association) >= 2 && g.score < f.score) return g;
+  return f;
+}
+
+// The seeds of one heading, scored: the sweep at the coarse step, then at the fine step within
+// one coarse step of the best few coarse bearings, then the pairwise points.
+std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal,
+                                                        const Eigen::VectorXd& ranges,
+                                                        const std::vector<EchoClass>& classes, double heading,
+                                                        const SeedPositions& seeds) {
+  const auto& o = model.options();
+  const double fine = o.seed_step_deg * M_PI / 180.0;
+  const double coarse = std::max(fine, o.seed_coarse_step_deg * M_PI / 180.0);
+  std::vector<std::pair<double, HeadingFit>> ranked;
+  auto add = [&](const Eigen::Vector2d& s) {
+    if (auto f = scored_seed(model, cal, ranges, classes, heading, s)) ranked.emplace_back(f->score, std::move(*f));
+  };
+  if (seeds.radius_m > 0) {
+    std::vector<std::pair<double, double>> sweep;  // (score, bearing)
+    for (double a = seeds.lo_rad; a <= seeds.hi_rad + 1e-9; a += coarse) {
+      const std::size_t before = ranked.size();
+      add(seeds.at(a));
+      if (ranked.size() > before) sweep.emplace_back(ranked.back().first, a);
+    }
+    if (coarse > fine) {
+      std::sort(sweep.begin(), sweep.end());
+      const std::size_t best = std::min(sweep.size(), static_cast<std::size_t>(std::max(1, o.starts)));
+      for (std::size_t k = 0; k < best; ++k)
+        for (double d = fine; d < coarse - 1e-9; d += fine)
+          for (double a : {sweep[k].second - d, sweep[k].second + d})
+            if (a >= seeds.lo_rad - 1e-9 && a <= seeds.hi_rad + 1e-9) add(seeds.at(a));
+    }
+  }
+  for (const auto& p : seeds.points) add(p);
+  return ranked;
+}
+
+}  // namespace
+
 HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
-                       const std::vector<EchoClass>& classes, double heading, const std::vector<Eigen::Vector2d>& seeds,
+                       const std::vector<EchoClass>& classes, double heading, const SeedPositions& seeds,
                        bool covariance) {
   // Rank the seeds by their score; refine the best few distinct ones and keep the best result.
-  std::vector<std::pair<double, HeadingFit>> ranked;
-  for (const auto& s : seeds) {
-    HeadingFit f;
-    f.heading_rad = heading;
-    f.xy = s;
-    f.score = score_pose(model, cal, ranges, classes, s, heading, &f.association);
-    if (count_associated(f.association) < 2) continue;
-    // One radial step: move the seed by the mean residual of its echoes, toward or away from them.
-    double mean = 0.0;
-    Eigen::Vector2d away = Eigen::Vector2d::Zero();
-    for (std::size_t i = 0; i < f.association.size(); ++i) {
-      if (!f.association[i]) continue;
-      mean += (f.association[i]->corrected_range_m - f.association[i]->model_range_m) / count_associated(f.association);
-      away += (s - model.beams()[i].origin_world_m.head<2>()).normalized();
-    }
-    HeadingFit g = f;
-    g.xy = s + mean * away.normalized();
-    g.score = score_pose(model, cal, ranges, classes, g.xy, heading, &g.association);
-    if (count_associated(g.association) >= 2 && g.score < f.score) f = std::move(g);
-    ranked.emplace_back(f.score, std::move(f));
-  }
+  auto ranked = ranked_seeds(model, cal, ranges, classes, heading, seeds);
   std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   HeadingFit best;
   best.heading_rad = heading;

@@ -25,10 +25,21 @@ struct HeadingFit {
   std::vector<std::optional<EchoAssociation>> association;  ///< per ranger
 };
 
-/// Starting positions: along each candidate echo's beam at a spread of bearings, and the forward
-/// intersection of every pair of range circles.
-std::vector<Eigen::Vector2d> seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
-                                            const std::vector<EchoClass>& classes);
+/// Starting positions, shared by the heading hypotheses: a sweep over bearing at the median
+/// horizontal range across the hearing beams' cones, and the forward intersection of every pair of
+/// range circles.
+struct SeedPositions {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< the sweep's centre (middle of the hearing rangers)
+  double radius_m = 0.0;                             ///< the sweep's radius; 0: no sweep
+  double lo_rad = 0.0, hi_rad = 0.0;                 ///< the sweep's bearings (from +y toward +x)
+  std::vector<Eigen::Vector2d> points;               ///< pairwise intersections
+  /// The sweep's point at bearing `a`.
+  Eigen::Vector2d at(double a_rad) const;
+  /// The sweep at `step_rad` from lo_rad, then the points.
+  std::vector<Eigen::Vector2d> all(double step_rad) const;
+};
+SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
+                             const std::vector<EchoClass>& classes);
 
 /// Scores a pose: robust cost of the associated echoes, outlier_cost per unexplained candidate,
 /// outlier_cost per background beam whose cone holds the body. Fills `association`.
@@ -36,11 +47,12 @@ double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal
                   const std::vector<EchoClass>& classes, const Eigen::Vector2d& xy, double heading_rad,
                   std::vector<std::optional<EchoAssociation>>* association = nullptr, int* violations = nullptr);
 
-/// Fits the position for one heading from the best of `seeds`; computes the covariance
-/// (ceres::Covariance) when `covariance` is true.
+/// Fits the position for one heading from the best of `seeds`: the sweep is scored at the
+/// options' seed_coarse_step_deg, then at seed_step_deg around its best few bearings. Computes
+/// the covariance (closed form) when `covariance` is true.
 HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
-                       const std::vector<EchoClass>& classes, double heading_rad,
-                       const std::vector<Eigen::Vector2d>& seeds, bool covariance);
+                       const std::vector<EchoClass>& classes, double heading_rad, const SeedPositions& seeds,
+                       bool covariance);
 
 /// Computes the covariance of an already solved fit (its association and position) in closed
 /// form from the Jacobian at the solution, as ceres::Covariance would (a test keeps it honest).

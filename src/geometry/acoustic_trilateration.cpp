@@ -80,6 +80,8 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
             "must be in [1, 1000] (got " + std::to_string(max_iterations) + ")");
   p.require(std::isfinite(seed_step_deg) && seed_step_deg >= 0.1 && seed_step_deg <= 10, "seed_step_deg",
             "must be in [0.1, 10] deg (got " + format_number(seed_step_deg) + ")");
+  p.require(std::isfinite(seed_coarse_step_deg) && seed_coarse_step_deg >= 0 && seed_coarse_step_deg <= 30,
+            "seed_coarse_step_deg", "must be in [0, 30] deg (got " + format_number(seed_coarse_step_deg) + ")");
   p.require(starts >= 1 && starts <= 50, "starts", "must be in [1, 50] (got " + std::to_string(starts) + ")");
   return p.take();
 }

@@ -78,6 +78,35 @@ TEST(Bench, WritesTheContractFilesAndTheSameSplitTwice) {
   EXPECT_FALSE(std::filesystem::exists(tmp.sub("out.old")));
 }
 
+// A pipeline's member configured like a listed estimator takes that estimator's estimates
+// instead of computing them again: the same predictions as without sharing, and the member's
+// time is still in the pipeline's latency.
+TEST(Bench, PipelineMembersRecallTheListedEstimatorsEstimates) {
+  testing::TempDir tmp;
+  testing::register_test_estimator();
+  auto experiment = [&](bool share) {
+    const std::string yaml =
+        "name: shared\nseed: 3\nthreads: 2\ndatasets:\n  small:\n    dir: " + testing::small_dataset_dir() +
+        "\nprotocols:\n  - type: paper\nconditions: [all]\neval: {share_member_estimates: " + (share ? "true" : "false") +
+        "}\nestimators:\n  - type: test_echo_centroid\n    name: centroid\n"
+        "  - type: covariance_weighted\n    name: fused\n"
+        "    members: [{type: test_echo_centroid, name: centroid}, {type: test_echo_centroid, name: short, max_range_m: 1.0}]\n";
+    testing::write_text(tmp.str() + "/exp.yaml", yaml);
+    return run_bench(ExperimentConfig::load(tmp.str() + "/exp.yaml"));
+  };
+  const BenchResult shared = experiment(true), alone = experiment(false);
+  EXPECT_EQ(shared.recalled_estimates, 18) << "one per test frame: centroid inside the pipeline";
+  EXPECT_EQ(alone.recalled_estimates, 0);
+  ASSERT_EQ(shared.predictions.size(), alone.predictions.size());
+  for (std::size_t i = 0; i < shared.predictions.size(); ++i) {
+    Prediction a = shared.predictions[i], b = alone.predictions[i];
+    a.estimate.timings = b.estimate.timings = {};
+    EXPECT_EQ(prediction_csv_row(a), prediction_csv_row(b)) << i;
+  }
+  for (const auto& p : shared.predictions)
+    if (p.estimator == "fused") EXPECT_GT(p.estimate.timings.recalled_ms, 0.0);
+}
+
 TEST(Bench, BadEstimatorOptionsFailBeforeAnyWork) {
   testing::TempDir tmp;
   ExperimentConfig cfg = small_experiment(tmp.str());

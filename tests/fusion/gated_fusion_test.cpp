@@ -95,6 +95,44 @@ TEST(GatedFusion, AMemberConfiguredLikeAFittedEstimatorIsNotFittedAgain) {
   EXPECT_EQ(memo->reused(), 1);
 }
 
+// A member fitted through the memo like an estimator whose estimate of this observation was
+// recorded (as the harness records the listed estimators') recalls it, with its time charged.
+TEST(GatedFusion, AMemberRecallsARecordedEstimateOfTheSameObservation) {
+  class Keyed : public LabelledSource {
+   public:
+    std::size_t size() const override { return 4; }
+    void for_each(const Visitor&) const override {}
+    std::string content_key() const override { return "four observations"; }
+  } train;
+  static EstimatorRegistry reg = testing::make_registry();
+  script()["ac"].clear();
+  script()["ac"][testing::key(1.0)] = valid_at(1.0, 2.0, 0.01);
+  const auto memo = std::make_shared<FitMemo>();
+  const YAML::Node alone = config::load_string("{type: scripted, name: ac, needs: acoustic}", "test.yaml");
+  auto ac = reg.create(alone, SensorRig::paper_default(), "test.yaml", "", memo);
+  const std::string key = memo->fit(ac, alone, train);
+  ASSERT_FALSE(key.empty());
+  const YAML::Node pipeline = config::load_string("type: gated\nmembers:\n  - {type: scripted, name: ac, needs: acoustic}\n", "test.yaml");
+  auto g = reg.create(pipeline, SensorRig::paper_default(), "test.yaml", "", memo);
+  memo->fit(g, pipeline, train);
+  Observation obs = at(1.0);
+  obs.source = "case_a";
+  Estimate recorded = valid_at(5.0, 5.0, 0.01);
+  recorded.timings.total_ms = 40.0;
+  memo->estimates().record(key, obs, recorded);
+  const Estimate e = g->estimate(obs);
+  ASSERT_TRUE(e.valid);
+  EXPECT_DOUBLE_EQ(e.position_world_m.x(), 5.0) << "recalled, not computed";
+  EXPECT_DOUBLE_EQ(e.timings.recalled_ms, 40.0);
+  EXPECT_GE(e.timings.total_ms, 40.0) << "the member's time is charged to the pipeline";
+  // Another case at the same time was never recorded: computed.
+  obs.source = "case_b";
+  const Estimate f = g->estimate(obs);
+  EXPECT_DOUBLE_EQ(f.position_world_m.x(), 1.0);
+  EXPECT_DOUBLE_EQ(f.timings.recalled_ms, 0.0);
+  EXPECT_EQ(memo->estimates().recalled(), 1);
+}
+
 TEST(GatedFusion, MembersAreValidatedWithTheirPath) {
   try {
     make("type: gated\nmembers:\n  - {type: scripted, name: cam, nedds: camera}\n");

@@ -57,6 +57,65 @@ TEST(ConstantVelocityFilter, ConvergesToTheTrueVelocity) {
   EXPECT_EQ(f.position_m(), before);
 }
 
+// Tracks a target at constant velocity whose measurements have SD `true_sd` but claim `claimed_sd`;
+// returns the fraction of post-convergence steps whose 95 % ellipse holds the truth. As in
+// KalmanFusion, 4 gated measurements in a row restart the track.
+double coverage_of_filter(ConstantVelocityFilter& f, double true_sd, double claimed_sd, int steps = 400) {
+  Noise n;
+  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * claimed_sd * claimed_sd;
+  int covered = 0, counted = 0, rejections = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double t = 0.25 * k;
+    const Eigen::Vector2d truth(0.5 + 0.02 * t, 1.0 - 0.01 * t);
+    const Eigen::Vector2d z = truth + true_sd * Eigen::Vector2d(n.normal(), n.normal());
+    if (!f.initialized()) {
+      f.initialize(t, z, R);
+      continue;
+    }
+    f.predict(t);
+    if (!f.update(z, R)) {
+      if (++rejections == 4) f.initialize(t, z, R), rejections = 0;
+      continue;
+    }
+    rejections = 0;
+    if (k < 100) continue;
+    const Eigen::Vector2d r = f.position_m() - truth;
+    ++counted;
+    covered += r.dot(f.position_covariance_m2().inverse() * r) <= 5.991 ? 1 : 0;
+  }
+  return counted ? static_cast<double>(covered) / counted : 0.0;
+}
+
+TEST(ConstantVelocityFilter, LearnsTheNoiseScaleOfAnOverconfidentMember) {
+  // The member claims 1 cm and is off by 5 cm: 25 times its variance.
+  ConstantVelocityFilter fixed({0.01, 0.2, 13.82});
+  const double fixed_coverage = coverage_of_filter(fixed, 0.05, 0.01);
+  ConstantVelocityFilter adaptive({0.01, 0.2, 13.82, 20, 1.0, 100.0});
+  const double adaptive_coverage = coverage_of_filter(adaptive, 0.05, 0.01);
+  EXPECT_LT(fixed_coverage, 0.5);
+  EXPECT_GE(adaptive_coverage, 0.85) << "without the scale: " << fixed_coverage;
+  EXPECT_LE(adaptive_coverage, 0.99);
+  EXPECT_GT(adaptive.noise_scale(), 25.0 * 0.6);
+  EXPECT_LT(adaptive.noise_scale(), 25.0 * 1.6);
+  // A new sequence starts from scale 1 again.
+  adaptive.reset();
+  EXPECT_EQ(adaptive.noise_scale(), 1.0);
+}
+
+TEST(ConstantVelocityFilter, AnHonestMemberKeepsAScaleNearOne) {
+  ConstantVelocityFilter f({0.01, 0.2, 13.82, 20, 1.0, 100.0});
+  const double coverage = coverage_of_filter(f, 0.03, 0.03);
+  EXPECT_GE(f.noise_scale(), 1.0);
+  EXPECT_LT(f.noise_scale(), 1.8);
+  EXPECT_GE(coverage, 0.9) << "scale " << f.noise_scale();
+}
+
+TEST(ConstantVelocityFilter, TheScaleStaysWithinItsBounds) {
+  ConstantVelocityFilter f({0.01, 0.2, 13.82, 20, 1.0, 4.0});
+  coverage_of_filter(f, 0.05, 0.01);
+  EXPECT_DOUBLE_EQ(f.noise_scale(), 4.0);
+}
+
 TEST(KalmanFusion, TracksAConstantVelocityTargetBetterThanItsMember) {
   Noise n;
   auto& s = script()["m"];
@@ -140,9 +199,13 @@ TEST(KalmanFusion, OptionsListEveryProblem) {
   o.accel_sd_mps2 = -1;
   o.direction_stay = 2;
   o.timeouts.camera_s = -1;
+  o.adaptive_noise.window = -1;
+  o.adaptive_noise.max_scale = 0.5;  // below min_scale
   const auto p = o.validate();
-  ASSERT_EQ(p.size(), 4u);  // member missing, accel, stay, timeout
+  ASSERT_EQ(p.size(), 6u);  // member missing, accel, stay, timeout, window, max_scale
   EXPECT_EQ(p[0].key, "member");
+  EXPECT_EQ(p[4].key, "adaptive_noise.window");
+  EXPECT_EQ(p[5].key, "adaptive_noise.max_scale");
 }
 
 }  // namespace

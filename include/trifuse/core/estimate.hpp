@@ -20,7 +20,10 @@ bool is_finite_spd(const Eigen::Matrix2d& C);
 
 /// Where an estimator's time went for one observation.
 struct EstimateTimings {
-  double total_ms = 0.0;                                   ///< whole estimate() call
+  double total_ms = 0.0;                                   ///< whole estimate() call, recalled_ms included
+  /// Of total_ms, members' work not redone but recalled from the harness's EstimateMemo (their
+  /// original time is charged here, so a pipeline's latency is what it would cost on a vehicle).
+  double recalled_ms = 0.0;
   std::vector<std::pair<std::string, double>> stages_ms;   ///< optional breakdown, in order
 };
 

@@ -20,6 +20,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "trifuse/core/estimate_memo.hpp"
 #include "trifuse/core/estimator.hpp"
 #include "trifuse/core/labelled_source.hpp"
 
@@ -28,15 +29,19 @@ namespace trifuse {
 class FitMemo {
  public:
   /// Fits `estimator` (built from `node`) on `train`, or replaces it by a clone of the estimator
-  /// fitted under the same key before.
-  void fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node, const LabelledSource& train);
+  /// fitted under the same key before. Returns that key; empty when the source has no content
+  /// key (the estimator was simply fitted).
+  std::string fit(std::unique_ptr<Estimator>& estimator, const YAML::Node& node, const LabelledSource& train);
   /// How many fits were answered from the memo.
   int reused() const;
+  /// The estimates made by the estimators fitted here, for members that share them.
+  EstimateMemo& estimates() { return estimates_; }
 
  private:
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Estimator>> fitted_;
   int reused_ = 0;
+  EstimateMemo estimates_;
 };
 
 }  // namespace trifuse

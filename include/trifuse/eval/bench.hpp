@@ -44,6 +44,7 @@ struct BenchResult {
   std::map<std::string, std::string> dataset_dirs;  ///< experiment dataset name -> directory
   int threads = 1;
   double wall_s = 0.0;
+  long recalled_estimates = 0;  ///< pipeline members' estimates recalled, not recomputed (EstimateMemo)
 };
 
 /// Runs the whole experiment. Throws ConfigError or DataError (naming file and key) when the

@@ -79,6 +79,10 @@ struct EvalOptions {
   double wake_rms_ratio = 2.0;    ///< `wake`: window RMS / still-water SD at the strongest port
   double range_noise_window_m = 0.05;  ///< CRLB: a ranger's echoes within this of their median measure its noise
   int latency_threads = 1;        ///< threads an estimator may use inside one estimate() (informational)
+  /// A pipeline's member configured and fitted like an estimator of the list takes that
+  /// estimator's estimate of the same observation instead of computing it again (EstimateMemo);
+  /// its time is still charged to the pipeline's latency.
+  bool share_member_estimates = true;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -88,6 +92,8 @@ struct EvalOptions {
     v("wake_rms_ratio", wake_rms_ratio, "wake condition: RMS of the window over the still-water SD, strongest port");
     v("range_noise_window_m", range_noise_window_m, "CRLB: echoes within this of a ranger's median measure its noise");
     v("latency_threads", latency_threads, "threads an estimator may use inside one estimate()");
+    v("share_member_estimates", share_member_estimates,
+      "pipeline members configured and fitted like a listed estimator reuse its estimates (latency still counted)");
   }
 };
 

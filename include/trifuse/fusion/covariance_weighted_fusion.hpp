@@ -50,7 +50,7 @@ class CovarianceWeightedFusion : public MemberFusion {
   std::unique_ptr<Estimator> clone() const override;
 
  protected:
-  Estimate estimate_impl(const Observation& obs) override;
+  Estimate fuse(const Observation& obs) override;
 
  private:
   CovarianceWeightedFusion(const CovarianceWeightedFusion& other, std::unique_ptr<Members> members);

@@ -34,7 +34,7 @@ class GatedFusion : public MemberFusion {
   std::unique_ptr<Estimator> clone() const override;
 
  protected:
-  Estimate estimate_impl(const Observation& obs) override;
+  Estimate fuse(const Observation& obs) override;
 
  private:
   GatedFusion(const GatedFusion& other, std::unique_ptr<Members> members);

@@ -2,7 +2,9 @@
 // strategy. The harness resets it at the start of every sequence. While the member is invalid
 // (data missing) the filter only predicts; each modality has a timeout, and once every modality
 // that fed the last accepted update is older than its timeout the estimate turns invalid.
-// Directions are smoothed by a forward (hidden Markov) filter with a stay probability.
+// Directions are smoothed by a forward (hidden Markov) filter with a stay probability. The
+// member's covariance can be rescaled online from the innovations (`adaptive_noise`), so an
+// overconfident member does not make the filter overconfident too.
 #pragma once
 
 #include <array>
@@ -42,6 +44,18 @@ struct KalmanFusionOptions {
   int max_rejections = 4;                ///< consecutive gated measurements before the track restarts
   double direction_stay = 0.9;           ///< P(same action at the next step) of the direction filter
   ModalityTimeouts timeouts;
+  /// Online scale of the member's covariance from the innovations (covariance matching).
+  struct AdaptiveNoise {
+    int window = 0;             ///< measurements averaged (20 is a good start); 0: off, the scale stays 1
+    double min_scale = 1.0;     ///< the member's covariance is never shrunk below this multiple
+    double max_scale = 100.0;
+    template <class V>
+    void fields(V& v) {
+      v("window", window, "measurements the noise scale averages over; 0: off");
+      v("min_scale", min_scale, "smallest scale of the member's covariance");
+      v("max_scale", max_scale, "largest scale of the member's covariance");
+    }
+  } adaptive_noise;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -53,6 +67,7 @@ struct KalmanFusionOptions {
     v("max_rejections", max_rejections, "consecutive gated measurements before the track restarts");
     v("direction_stay", direction_stay, "probability the action stays the same from one step to the next");
     v("timeouts", timeouts, "per-modality predict-only time limits [s]");
+    v("adaptive_noise", adaptive_noise, "online scale of the member's covariance from the innovations");
   }
 };
 
@@ -63,7 +78,7 @@ class KalmanFusion : public MemberFusion {
   std::unique_ptr<Estimator> clone() const override;
 
  protected:
-  Estimate estimate_impl(const Observation& obs) override;
+  Estimate fuse(const Observation& obs) override;
 
  private:
   KalmanFusion(const KalmanFusion& other, std::unique_ptr<Members> member);

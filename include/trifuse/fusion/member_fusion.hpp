@@ -1,6 +1,8 @@
 // MemberFusion: what every fusion strategy shares: its name, its member estimators (built
 // through the registry from config), and handing fit, reset and the fit modalities on to them.
 // A strategy needs no modality of its own (each member checks its own), so required() is empty.
+// Strategies implement fuse() and ask their members through members().estimate(i, obs), so that
+// an estimate the harness already made is recalled, and its time charged, not redone.
 #pragma once
 
 #include <memory>
@@ -26,6 +28,10 @@ class MemberFusion : public Estimator {
 
  protected:
   MemberFusion(std::string name, std::unique_ptr<Members> members);
+  /// The strategy's estimate of `obs` from its members.
+  virtual Estimate fuse(const Observation& obs) = 0;
+  /// fuse(), with the time of recalled member estimates charged to the result.
+  Estimate estimate_impl(const Observation& obs) final;
   Members& members() { return *members_; }
   const Members& members() const { return *members_; }
   /// Copies of the members for clone(); nullptr when one of them cannot be cloned.

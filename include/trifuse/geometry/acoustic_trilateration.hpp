@@ -65,6 +65,7 @@ struct AcousticTrilaterationOptions {
   int max_iterations = 25;              ///< Ceres iterations per solve
   int starts = 3;                       ///< distinct starting positions refined per heading hypothesis
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
+  double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -95,6 +96,8 @@ struct AcousticTrilaterationOptions {
     v("max_iterations", max_iterations, "Ceres iterations per solve");
     v("starts", starts, "distinct starting positions refined per heading hypothesis");
     v("seed_step_deg", seed_step_deg, "bearing step of the starting-position sweep [deg]");
+    v("seed_coarse_step_deg", seed_coarse_step_deg,
+      "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
   }
 };
 
