@@ -70,15 +70,18 @@ TEST(GatedFusion, FitResetAndCloneReachEveryMember) {
   EXPECT_EQ(c->name(), "gated");
 }
 
+// Four observations that are never read, with a content key, as the harness's sources have.
+class KeyedSource : public LabelledSource {
+ public:
+  std::size_t size() const override { return 4; }
+  void for_each(const Visitor&) const override {}
+  std::string content_key() const override { return "four observations"; }
+};
+
 // With a fit memo (the harness's), a member configured like an estimator fitted before on the
 // same data is cloned from that fit; the other member is fitted.
 TEST(GatedFusion, AMemberConfiguredLikeAFittedEstimatorIsNotFittedAgain) {
-  class Keyed : public LabelledSource {
-   public:
-    std::size_t size() const override { return 4; }
-    void for_each(const Visitor&) const override {}
-    std::string content_key() const override { return "four observations"; }
-  } train;
+  const KeyedSource train;
   static EstimatorRegistry reg = testing::make_registry();
   const auto memo = std::make_shared<FitMemo>();
   // Block style alone, flow style among the members, keys in another order: one configuration.
@@ -98,12 +101,7 @@ TEST(GatedFusion, AMemberConfiguredLikeAFittedEstimatorIsNotFittedAgain) {
 // A member fitted through the memo like an estimator whose estimate of this observation was
 // recorded (as the harness records the listed estimators') recalls it, with its time charged.
 TEST(GatedFusion, AMemberRecallsARecordedEstimateOfTheSameObservation) {
-  class Keyed : public LabelledSource {
-   public:
-    std::size_t size() const override { return 4; }
-    void for_each(const Visitor&) const override {}
-    std::string content_key() const override { return "four observations"; }
-  } train;
+  const KeyedSource train;
   static EstimatorRegistry reg = testing::make_registry();
   script()["ac"].clear();
   script()["ac"][testing::key(1.0)] = valid_at(1.0, 2.0, 0.01);
