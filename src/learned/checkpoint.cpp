@@ -127,39 +127,38 @@ void save_checkpoint(const std::string& path, const CheckpointMeta& m, TrimodalN
   write_file_atomically(path, bytes.str());
 }
 
-CheckpointMeta read_checkpoint_meta(const std::string& path) {
-  torch::serialize::InputArchive a = open_archive(path);
+CheckpointFile::CheckpointFile(const std::string& path) : path_(path), archive_(open_archive(path)) {
+  auto& a = archive_;
   if (get(a, "format", path).toStringRef() != kCheckpointFormat)
     throw ModelError(path + ": checkpoint format " + get(a, "format", path).toStringRef() + ", expected " + kCheckpointFormat);
-  CheckpointMeta m;
-  m.network_yaml = get(a, "network_yaml", path).toStringRef();
-  m.train_yaml = get(a, "train_yaml", path).toStringRef();
-  m.data_key = get(a, "data_key", path).toStringRef();
-  m.epochs_done = static_cast<int>(get(a, "epochs_done", path).toInt());
-  m.best_epoch = static_cast<int>(get(a, "best_epoch", path).toInt());
-  m.best_val_loss = get(a, "best_val_loss", path).toDouble();
-  m.finished = get(a, "finished", path).toInt() != 0;
-  m.history_json = get(a, "history_json", path).toStringRef();
-  m.calibration_yaml = get(a, "calibration_yaml", path).toStringRef();
-  return m;
+  meta_.network_yaml = get(a, "network_yaml", path).toStringRef();
+  meta_.train_yaml = get(a, "train_yaml", path).toStringRef();
+  meta_.data_key = get(a, "data_key", path).toStringRef();
+  meta_.epochs_done = static_cast<int>(get(a, "epochs_done", path).toInt());
+  meta_.best_epoch = static_cast<int>(get(a, "best_epoch", path).toInt());
+  meta_.best_val_loss = get(a, "best_val_loss", path).toDouble();
+  meta_.finished = get(a, "finished", path).toInt() != 0;
+  meta_.history_json = get(a, "history_json", path).toStringRef();
+  meta_.calibration_yaml = get(a, "calibration_yaml", path).toStringRef();
 }
 
-void load_checkpoint(const std::string& path, TrimodalNet& net, TrimodalNet* best, torch::optim::Optimizer* optimizer) {
+void CheckpointFile::load_weights(TrimodalNet& net, TrimodalNet* best, torch::optim::Optimizer* optimizer) {
   try {
-    torch::serialize::InputArchive a = open_archive(path);
     torch::serialize::InputArchive model;
-    a.read("model", model);
+    archive_.read("model", model);
     net->load(model);
     torch::serialize::InputArchive sub;
-    if (best && a.try_read("best_model", sub)) (*best)->load(sub);
+    if (best && archive_.try_read("best_model", sub)) (*best)->load(sub);
     torch::serialize::InputArchive o;
-    if (optimizer && a.try_read("optimizer", o)) optimizer->load(o);
+    if (optimizer && archive_.try_read("optimizer", o)) optimizer->load(o);
   } catch (const trifuse::Error&) {
     throw;
   } catch (const std::exception& e) {
-    throw ModelError(path + ": the weights do not load: " + torch_message(e));
+    throw ModelError(path_ + ": the weights do not load: " + torch_message(e));
   }
 }
+
+CheckpointMeta read_checkpoint_meta(const std::string& path) { return CheckpointFile(path).meta(); }
 
 void check_architecture(const CheckpointMeta& meta, const std::string& checkpoint_path, const NetworkConfig& cfg,
                         const std::string& config_source) {

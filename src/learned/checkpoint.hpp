@@ -9,6 +9,7 @@
 #include <string>
 
 #include <torch/optim.h>
+#include <torch/serialize/input-archive.h>
 
 #include "learned/network.hpp"
 
@@ -34,14 +35,27 @@ struct CheckpointMeta {
 void save_checkpoint(const std::string& path, const CheckpointMeta& meta, TrimodalNet& net,
                      TrimodalNet* best, const torch::optim::Optimizer* optimizer);
 
-/// Reads only the metadata. Throws ModelError naming the path when the file is missing, not a
-/// trifuse checkpoint, or truncated.
-CheckpointMeta read_checkpoint_meta(const std::string& path);
+/// A checkpoint file read and checked (every record's CRC-32) once: its metadata at once, its
+/// weights on demand. The constructor throws ModelError naming the path when the file is
+/// missing, not a trifuse checkpoint, or truncated.
+class CheckpointFile {
+ public:
+  explicit CheckpointFile(const std::string& path);
+  const std::string& path() const { return path_; }
+  const CheckpointMeta& meta() const { return meta_; }
+  /// Loads the weights into `net` (its architecture must be the checkpoint's: call
+  /// check_architecture first), and the best weights and optimizer state when asked and
+  /// present. Throws ModelError naming the path.
+  void load_weights(TrimodalNet& net, TrimodalNet* best, torch::optim::Optimizer* optimizer);
 
-/// Loads the weights into `net` (its architecture must be the checkpoint's: call
-/// check_architecture first), and the best weights and optimizer state when asked and present.
-/// Throws ModelError naming the path.
-void load_checkpoint(const std::string& path, TrimodalNet& net, TrimodalNet* best, torch::optim::Optimizer* optimizer);
+ private:
+  std::string path_;
+  torch::serialize::InputArchive archive_;
+  CheckpointMeta meta_;
+};
+
+/// CheckpointFile(path).meta().
+CheckpointMeta read_checkpoint_meta(const std::string& path);
 
 /// Throws ModelError naming both sources and the first differing key when the architecture of
 /// `meta` (from `checkpoint_path`) is not `cfg` (from `config_source`).

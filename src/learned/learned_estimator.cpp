@@ -106,14 +106,19 @@ struct LearnedEstimator::Impl {
   ResidualCalibration calibration;
   std::string history_json = "[]";
 
-  void load(const std::string& path) { load(path, read_checkpoint_meta(path)); }
-  void load(const std::string& path, const CheckpointMeta& meta) {
+  void load(const std::string& path) {
+    CheckpointFile file(path);
+    load(file);
+  }
+  void load(CheckpointFile& file) {
+    const CheckpointMeta& meta = file.meta();
+    const std::string& path = file.path();
     check_architecture(meta, path, cfg, model_source);
     if (!meta.finished || meta.calibration_yaml.empty())
       throw ModelError(path + ": the checkpoint's training did not finish (epoch " + std::to_string(meta.epochs_done) +
                        "); resume it with `trifuse train ... --resume`");
     TrimodalNet n(cfg);
-    load_checkpoint(path, n, nullptr, nullptr);
+    file.load_weights(n, nullptr, nullptr);
     n->eval();
     calibration = ResidualCalibration::from_yaml(meta.calibration_yaml, path);
     history_json = meta.history_json;
@@ -178,10 +183,10 @@ void LearnedEstimator::fit(const LabelledSource& source) {
     resume = true;
   }
   if (resume && !ckpt.empty() && fs::exists(ckpt)) {
-    const CheckpointMeta meta = read_checkpoint_meta(ckpt);
-    if (meta.finished) {
+    CheckpointFile file(ckpt);
+    if (file.meta().finished) {
       spdlog::info("{}: using the trained checkpoint {}", name_, ckpt);
-      m->load(ckpt, meta);
+      m->load(file);
       impl_ = m;
       return;
     }

@@ -179,14 +179,15 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
   meta = CheckpointMeta{network_yaml(cfg_), recipe_yaml(opt_), data_key};
   nlohmann::json history = nlohmann::json::array();
   if (resume && !checkpoint_path.empty() && std::filesystem::exists(checkpoint_path)) {
-    const CheckpointMeta old = read_checkpoint_meta(checkpoint_path);
+    CheckpointFile file(checkpoint_path);
+    const CheckpointMeta old = file.meta();
     check_architecture(old, checkpoint_path, cfg_, "the model config");
     if (old.train_yaml != meta.train_yaml)
       throw ModelError(checkpoint_path + ": the checkpoint was trained with another recipe; resume needs the same `train` "
                        "options (epochs and threads excepted)");
     if (old.data_key != data_key)
       throw ModelError(checkpoint_path + ": the checkpoint was trained on other data (" + old.data_key + ", now " + data_key + ")");
-    load_checkpoint(checkpoint_path, net, &best, optimizer.get());
+    file.load_weights(net, &best, optimizer.get());
     meta = old;
     meta.finished = false;
     history = nlohmann::json::parse(old.history_json.empty() ? "[]" : old.history_json);

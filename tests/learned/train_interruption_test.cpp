@@ -92,10 +92,10 @@ int train_and_kill(const std::string& cmd, const std::string& checkpoint, int ki
 
 // Every parameter and buffer (BatchNorm statistics too) of the network a checkpoint holds.
 std::vector<torch::Tensor> weights(const std::string& checkpoint) {
-  const CheckpointMeta meta = read_checkpoint_meta(checkpoint);
-  const auto cfg = config::load<NetworkConfig>(config::load_string(meta.network_yaml, checkpoint), checkpoint, "");
+  CheckpointFile file(checkpoint);
+  const auto cfg = config::load<NetworkConfig>(config::load_string(file.meta().network_yaml, checkpoint), checkpoint, "");
   TrimodalNet net(cfg);
-  load_checkpoint(checkpoint, net, nullptr, nullptr);
+  file.load_weights(net, nullptr, nullptr);
   std::vector<torch::Tensor> out;
   for (const auto& p : net->named_parameters()) out.push_back(p.value());
   for (const auto& b : net->named_buffers()) out.push_back(b.value());

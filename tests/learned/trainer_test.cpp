@@ -240,8 +240,7 @@ TEST(Checkpoint, AFlippedBitInAWeightIsAnErrorNamingTheRecord) {
     EXPECT_NE(std::string(e.what()).find(flipped), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("archive/data/3 fails its CRC-32 check"), std::string::npos) << e.what();
   }
-  TrimodalNet net(f.cfg);
-  EXPECT_THROW(load_checkpoint(flipped, net, nullptr, nullptr), ModelError);
+  EXPECT_THROW(CheckpointFile{flipped}, ModelError) << "the weights cannot be reached past the check either";
 }
 
 }  // namespace
