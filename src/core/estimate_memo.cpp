@@ -22,9 +22,4 @@ long EstimateMemo::recalled() const {
   return recalled_;
 }
 
-void EstimateMemo::clear() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  made_.clear();
-}
-
 }  // namespace trifuse

@@ -136,14 +136,6 @@ Eigen::Vector2d SeedPositions::at(double a_rad) const {
   return centre + radius_m * Eigen::Vector2d(std::sin(a_rad), std::cos(a_rad));
 }
 
-std::vector<Eigen::Vector2d> SeedPositions::all(double step_rad) const {
-  std::vector<Eigen::Vector2d> out;
-  if (radius_m > 0)
-    for (double a = lo_rad; a <= hi_rad + 1e-9; a += step_rad) out.push_back(at(a));
-  out.insert(out.end(), points.begin(), points.end());
-  return out;
-}
-
 double robust_rho(const AcousticTrilaterationOptions& o, double s) { return RobustLoss{o.loss, o.loss_scale_sigma}.rho(s); }
 
 double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,

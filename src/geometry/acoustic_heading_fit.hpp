@@ -35,8 +35,6 @@ struct SeedPositions {
   std::vector<Eigen::Vector2d> points;               ///< pairwise intersections
   /// The sweep's point at bearing `a`.
   Eigen::Vector2d at(double a_rad) const;
-  /// The sweep at `step_rad` from lo_rad, then the points.
-  std::vector<Eigen::Vector2d> all(double step_rad) const;
 };
 SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
                              const std::vector<EchoClass>& classes);

@@ -29,8 +29,6 @@ class EstimateMemo {
   std::optional<Estimate> find(const std::string& key, const Observation& obs) const;
   /// How many estimates were recalled by find().
   long recalled() const;
-  /// Forgets every estimate.
-  void clear();
 
  private:
   using Id = std::tuple<std::string, std::string, double>;  // key, source, time
