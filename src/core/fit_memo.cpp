@@ -50,7 +50,9 @@ std::string FitMemo::fit(std::unique_ptr<Estimator>& estimator, const YAML::Node
   canonical(node, key);
   key += "\n--- trained on ---\n" + data;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_lock<std::mutex> lock(mutex_);
+    // The same fit under way on another thread: wait for it, then take a clone of it.
+    finished_.wait(lock, [&] { return in_flight_.count(key) == 0; });
     if (const auto it = fitted_.find(key); it != fitted_.end()) {
       if (auto copy = it->second->clone()) {
         estimator = std::move(copy);
@@ -58,13 +60,28 @@ std::string FitMemo::fit(std::unique_ptr<Estimator>& estimator, const YAML::Node
         return key;
       }
     }
+    in_flight_.insert(key);
   }
   // Fitted without the lock: a pipeline's fit comes back here for its members.
-  estimator->fit(train);
-  auto copy = estimator->clone();
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (copy) fitted_.emplace(key, std::move(copy));
+  std::unique_ptr<Estimator> copy;
+  try {
+    estimator->fit(train);
+    copy = estimator->clone();
+  } catch (...) {
+    settle(key, nullptr);
+    throw;
+  }
+  settle(key, std::move(copy));
   return key;
+}
+
+void FitMemo::settle(const std::string& key, std::unique_ptr<Estimator> fitted) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (fitted) fitted_.emplace(key, std::move(fitted));
+    in_flight_.erase(key);
+  }
+  finished_.notify_all();
 }
 
 int FitMemo::reused() const {

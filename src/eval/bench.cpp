@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/thread_budget.hpp"
 #include "trifuse/data/dataset_reader.hpp"
 #include "trifuse/data/dataset_source.hpp"
 #include "trifuse/eval/builtin_estimators.hpp"
@@ -34,46 +35,115 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 // Every estimator of the config, fitted on `split`, once per worker.
 struct Fleet {
   std::vector<std::vector<std::unique_ptr<Estimator>>> by_worker;  // [worker][estimator]
-  std::vector<bool> range_only;
+  std::vector<unsigned char> range_only;  // not vector<bool>: fits side by side fill their own slots
   std::vector<std::string> names;
   std::shared_ptr<FitMemo> memo;
   std::vector<std::string> keys;  // each estimator's fit key; empty: its estimates are not shared
 };
 
-Fleet build_fleet(const ExperimentConfig& cfg, const ProtocolSpec& spec, const OpenDataset& d, const SensorRig& rig,
-                  const Split& split, int workers, const BenchProgress& progress, std::vector<FitRecord>& fits) {
-  const EstimatorRegistry& registry = builtin_registry();
-  // One memo for the protocol: a pipeline's member configured like an estimator of the list is
-  // cloned from its fit (FitMemo), so the classical members fit once, not once per pipeline.
-  const auto memo = std::make_shared<FitMemo>();
+// One protocol of the experiment, split and ready to fit.
+struct PlannedProtocol {
+  const ProtocolSpec* spec;
+  const OpenDataset* train;  // the dataset it fits on
+  const OpenDataset* test;   // the dataset it tests on (the same one unless cross-dataset)
+  Split split;
+};
+
+// A fleet with a slot per estimator and worker, and one memo for the protocol: a pipeline's
+// member configured like an estimator of the list is cloned from its fit (FitMemo), so the
+// classical members fit once, not once per pipeline.
+Fleet empty_fleet(std::size_t estimators, int workers) {
   Fleet f;
-  f.memo = memo;
+  f.memo = std::make_shared<FitMemo>();
   f.by_worker.resize(static_cast<std::size_t>(workers));
-  for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
-    const std::string path = "estimators[" + std::to_string(i) + "]";
-    auto first = registry.create(cfg.estimators[i], rig, cfg.source, path, memo);
-    FitRecord rec{first->name(), cfg.estimators[i]["type"].as<std::string>(), spec.result_name(), split.train_count()};
-    const auto t0 = Clock::now();
-    if (progress.begin) progress.begin("fit " + first->name() + " (" + spec.result_name() + ")", split.train_count());
-    const std::string key = fit_one(first, cfg.estimators[i], *memo, d, split, progress);
-    f.keys.push_back(cfg.eval.share_member_estimates ? key : std::string());
-    if (progress.end) progress.end();
-    for (int w = 1; w < workers; ++w) {
-      auto copy = first->clone();
-      if (!copy) {
-        rec.cloned = false;
-        copy = registry.create(cfg.estimators[i], rig, cfg.source, path);
-        fit_one(*copy, d, split, BenchProgress{});
-      }
-      f.by_worker[static_cast<std::size_t>(w)].push_back(std::move(copy));
-    }
-    rec.fit_s = seconds_since(t0);
-    f.range_only.push_back(first->required() == Modalities(Modality::kAcoustic));
-    f.names.push_back(first->name());
-    f.by_worker[0].push_back(std::move(first));
-    fits.push_back(rec);
-  }
+  for (auto& w : f.by_worker) w.resize(estimators);
+  f.range_only.resize(estimators);
+  f.names.resize(estimators);
+  f.keys.resize(estimators);
   return f;
+}
+
+// Fits estimator i of the config for protocol q into its slots of `f`, once per worker (clones).
+// Estimators on the test data's rig: a cross-domain test moves the head, not the sensors.
+FitRecord fit_into(const ExperimentConfig& cfg, const PlannedProtocol& q, std::size_t i, const BenchProgress& progress,
+                   Fleet& f) {
+  const EstimatorRegistry& registry = builtin_registry();
+  const SensorRig& rig = q.test->reader->header().rig;
+  const std::string path = "estimators[" + std::to_string(i) + "]", protocol = q.spec->result_name();
+  auto first = registry.create(cfg.estimators[i], rig, cfg.source, path, f.memo);
+  FitRecord rec{first->name(), cfg.estimators[i]["type"].as<std::string>(), protocol, q.split.train_count()};
+  const auto t0 = Clock::now();
+  if (progress.begin) progress.begin("fit " + first->name() + " (" + protocol + ")", q.split.train_count());
+  const std::string key = fit_one(first, cfg.estimators[i], *f.memo, *q.train, q.split, progress);
+  f.keys[i] = cfg.eval.share_member_estimates ? key : std::string();
+  if (progress.end) progress.end();
+  for (std::size_t w = 1; w < f.by_worker.size(); ++w) {
+    auto copy = first->clone();
+    if (!copy) {
+      rec.cloned = false;
+      copy = registry.create(cfg.estimators[i], rig, cfg.source, path);
+      fit_one(*copy, *q.train, q.split, BenchProgress{});
+    }
+    f.by_worker[w][i] = std::move(copy);
+  }
+  rec.fit_s = seconds_since(t0);
+  f.range_only[i] = first->required() == Modalities(Modality::kAcoustic);
+  f.names[i] = first->name();
+  f.by_worker[0][i] = std::move(first);
+  return rec;
+}
+
+// Every protocol's fleet. Up to parallel_fits fits (0: up to `threads`) run at once, each on its
+// share of the threads (its ThreadBudget: a training's LibTorch threads), taken estimator by
+// estimator across the protocols, so that one estimator's trainings for two protocols run side by
+// side; one progress bar counts them. A pipeline whose member is being fitted on another thread
+// waits for it (FitMemo). The fit records keep the protocols' and the list's order.
+std::vector<Fleet> build_fleets(const ExperimentConfig& cfg, const std::vector<PlannedProtocol>& plan, int threads,
+                                const BenchProgress& progress, std::vector<FitRecord>& fits) {
+  const std::size_t n = cfg.estimators.size(), protocols = plan.size(), jobs = n * protocols;
+  const int limit = cfg.parallel_fits > 0 ? std::min(cfg.parallel_fits, threads) : threads;
+  const std::size_t side = std::min(jobs, static_cast<std::size_t>(std::max(1, limit)));
+  std::vector<Fleet> fleets;
+  for (std::size_t k = 0; k < protocols; ++k) fleets.push_back(empty_fleet(n, threads));
+  std::vector<FitRecord> records(jobs);  // [protocol * n + estimator]
+  auto fit = [&](std::size_t job, const BenchProgress& p) {
+    const std::size_t i = job / protocols, k = job % protocols;
+    records[k * n + i] = fit_into(cfg, plan[k], i, p, fleets[k]);
+  };
+  if (side <= 1) {
+    for (std::size_t k = 0; k < protocols; ++k)
+      for (std::size_t i = 0; i < n; ++i) fit(i * protocols + k, progress);
+  } else {
+    if (progress.begin)
+      progress.begin("fit " + std::to_string(n) + " estimator(s) x " + std::to_string(protocols) + " protocol(s), " +
+                         std::to_string(side) + " at a time",
+                     jobs);
+    const int share = std::max(1, threads / static_cast<int>(side));
+    std::atomic<std::size_t> next{0};
+    std::mutex error_mutex;
+    std::exception_ptr error;
+    auto work = [&] {
+      try {
+        for (std::size_t j = next++; j < jobs; j = next++) {
+          const ThreadBudgetScope budget(share, plan[j % protocols].spec->result_name() + ": ");
+          fit(j, BenchProgress{});
+          if (progress.tick) progress.tick(1);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = jobs;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < side; ++w) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    if (progress.end) progress.end();
+    if (error) std::rethrow_exception(error);
+  }
+  fits.insert(fits.end(), records.begin(), records.end());
+  return fleets;
 }
 
 // Runs every estimator of `worker` on one test case, in time order, after a reset. Each estimate
@@ -213,21 +283,28 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
     }
     return open.at(ds);
   };
+  // Every protocol's split first, then the fits (side by side where parallel_fits allows),
+  // then the tests, one protocol after another with every thread.
+  std::vector<PlannedProtocol> plan;
   for (const auto& spec : cfg.protocols) {
     const std::string ds = spec.dataset.empty() ? cfg.datasets.begin()->first : spec.dataset;
     const OpenDataset& d = ensure_open(ds);
     const OpenDataset& t = spec.test_dataset.empty() ? d : ensure_open(spec.test_dataset);
     const data::ObservationOptions obs_options;
-    const Split split = spec.cross_dataset()
-                            ? make_cross_split(spec, d.cases, t.cases, cfg.seed)
-                            : make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
-    const std::string protocol = spec.result_name();
-    spdlog::info("protocol {}: {} training observations on {}, {} test observations on {}", protocol,
+    Split split = spec.cross_dataset()
+                      ? make_cross_split(spec, d.cases, t.cases, cfg.seed)
+                      : make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
+    spdlog::info("protocol {}: {} training observations on {}, {} test observations on {}", spec.result_name(),
                  split.train_count(), ds, split.test_count(), spec.test_dataset.empty() ? ds : spec.test_dataset);
-    // Estimators run on the test data's rig (a cross-domain test moves the head, not the sensors).
-    Fleet fleet = build_fleet(cfg, spec, d, t.reader->header().rig, split, result.threads, progress, result.fits);
-    if (progress.begin) progress.begin("test (" + protocol + ")", split.test_count());
-    std::vector<Prediction> preds = run_test(fleet, t, split, protocol, cfg.eval, progress);
+    plan.push_back({&spec, &d, &t, std::move(split)});
+  }
+  std::vector<Fleet> fleets = build_fleets(cfg, plan, result.threads, progress, result.fits);
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const PlannedProtocol& q = plan[k];
+    Fleet& fleet = fleets[k];
+    const std::string protocol = q.spec->result_name();
+    if (progress.begin) progress.begin("test (" + protocol + ")", q.split.test_count());
+    std::vector<Prediction> preds = run_test(fleet, *q.test, q.split, protocol, cfg.eval, progress);
     if (progress.end) progress.end();
     add_results(result, preds, fleet, protocol, cfg);
     const long recalled = fleet.memo->estimates().recalled();
@@ -236,6 +313,7 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
       spdlog::info("protocol {}: {} pipeline member estimates recalled from the listed estimators, not recomputed",
                    protocol, recalled);
     for (auto& p : preds) result.predictions.push_back(std::move(p));
+    fleet = Fleet{};  // its estimators are done with
   }
   result.wall_s = seconds_since(t0);
   return result;

@@ -62,6 +62,7 @@ std::vector<Problem> ExperimentConfig::validate() const {
   Problems p;
   p.require(!name.empty(), "name", "must not be empty");
   p.require(threads >= 0, "threads", "must be >= 0 (0 = all cores)");
+  p.require(parallel_fits >= 0, "parallel_fits", "must be >= 0 (0 = up to threads, 1 = one after another)");
   p.require(!datasets.empty(), "datasets", "name at least one dataset");
   for (const auto& kv : datasets) p.nested("datasets." + kv.first, kv.second.validate());
   p.require(!protocols.empty(), "protocols", "name at least one protocol");

@@ -7,7 +7,6 @@
 #include <map>
 #include <random>
 #include <set>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -18,6 +17,7 @@
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/core/sensor_health.hpp"
+#include "trifuse/core/thread_budget.hpp"
 #include "trifuse/learned/range_sampler.hpp"
 #include "trifuse/learned/sample_cache.hpp"
 #include "trifuse/learned/sample_preprocessor.hpp"
@@ -38,8 +38,6 @@ std::string hex_key(const std::string& text) {
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(case_key(text)));
   return hex;
 }
-
-int workers_or_all(int n) { return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 // Splits the cache into training and validation indices (TrainOptions::validation).
 void split_validation(const SampleCache& cache, const TrainOptions& o, std::vector<std::size_t>& train,
@@ -70,7 +68,9 @@ void split_validation(const SampleCache& cache, const TrainOptions& o, std::vect
 }
 
 // The options that change the trained network or its calibration (not where files go, nor how
-// many threads compute it): part of the fit cache's key.
+// many threads compute it): part of the fit cache's key. The thread count does change the last
+// bits of the weights (LibTorch's reductions split by thread), but not the recipe: a network
+// cached by a training on another count is reused (docs/benchmark.md, "Fits side by side").
 std::string result_options_yaml(const LearnedEstimatorOptions& o) {
   YAML::Node n = config::to_yaml(o);
   for (const char* k : {"checkpoint", "checkpoint_dir", "resume", "fit_cache_dir", "preprocess_workers", "model"}) n.remove(k);
@@ -117,7 +117,7 @@ struct LearnedEstimator::Impl {
     if (!meta.finished || meta.calibration_yaml.empty())
       throw ModelError(path + ": the checkpoint's training did not finish (epoch " + std::to_string(meta.epochs_done) +
                        "); resume it with `trifuse train ... --resume`");
-    TrimodalNet n(cfg);
+    TrimodalNet n = make_trimodal_net(cfg, 0);
     file.load_weights(n, nullptr, nullptr);
     n->eval();
     calibration = ResidualCalibration::from_yaml(meta.calibration_yaml, path);
@@ -185,19 +185,20 @@ void LearnedEstimator::fit(const LabelledSource& source) {
   if (resume && !ckpt.empty() && fs::exists(ckpt)) {
     CheckpointFile file(ckpt);
     if (file.meta().finished) {
-      spdlog::info("{}: using the trained checkpoint {}", name_, ckpt);
+      spdlog::info("{}{}: using the trained checkpoint {}", thread_work_label(), name_, ckpt);
       m->load(file);
       impl_ = m;
       return;
     }
   }
-  const int workers = workers_or_all(o.preprocess_workers);
+  const int workers = threads_or_budget(o.preprocess_workers);
   const SampleCache cache = o.fit_cache_dir.empty() || data_key.empty()
                                 ? SampleCache::build(source, *m->pre, workers)
                                 : SampleCache::open_or_build(o.fit_cache_dir, content, source, *m->pre, workers);
   std::vector<std::size_t> train, val;
   split_validation(cache, o.train, train, val);
-  spdlog::info("{}: training on {} samples, validating on {} ({} epochs)", name_, train.size(), val.size(), o.train.epochs);
+  spdlog::info("{}{}: training on {} samples, validating on {} ({} epochs)", thread_work_label(), name_, train.size(),
+               val.size(), o.train.epochs);
   Trainer trainer(m->cfg, o.train, *m->pre);
   CheckpointMeta meta;
   TrimodalNet net = trainer.run(cache, train, val, ckpt, resume, data_key, progress_, meta);

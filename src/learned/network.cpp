@@ -1,10 +1,13 @@
 // OAPFM/OAPFEM and the assembled network (NETWORK.md, "OAPFM and OAPFEM", "Variants").
 #include "learned/network.hpp"
 
+#include <mutex>
+
 #include <ATen/CPUGeneratorImpl.h>
 
 #include "learned/cost_recorder.hpp"
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/splitmix.hpp"
 
 namespace trifuse::learned {
 
@@ -14,8 +17,14 @@ FusionHeadImpl::FusionHeadImpl(int in, const HeadConfig& cfg) {
     layers_->push_back(ConvBn(ConvBnSpec{in, out, 1, 1, 1, false, true, true}));
     in = out;
   }
-  dropout_ = register_module("dropout", torch::nn::Dropout(cfg.dropout));
+  dropout_ = cfg.dropout;
+  dropout_generator_ = at::make_generator<at::CPUGeneratorImpl>(0);
   fc_ = register_module("fc", torch::nn::Linear(in, 3));
+}
+
+void FusionHeadImpl::seed_dropout(std::uint64_t seed) {
+  std::lock_guard<std::mutex> lock(dropout_generator_.mutex());
+  dropout_generator_.set_current_seed(seed);
 }
 
 torch::Tensor FusionHeadImpl::forward(const torch::Tensor& feature) {
@@ -25,7 +34,12 @@ torch::Tensor FusionHeadImpl::forward(const torch::Tensor& feature) {
     h = layers_->forward(feature.view({feature.size(0), feature.size(1), 1, 1})).flatten(1);
   }
   CostScope scope("fc");
-  return torch::sigmoid(counted_linear(fc_, dropout_(h)));
+  if (is_training() && dropout_ > 0) {
+    // Inverted dropout, as torch::nn::Dropout: keep with probability 1 - p, scale by 1 / (1 - p).
+    const torch::Tensor keep = torch::bernoulli(torch::full_like(h, 1.0 - dropout_), dropout_generator_);
+    h = h * keep / (1.0 - dropout_);
+  }
+  return torch::sigmoid(counted_linear(fc_, h));
 }
 
 LateCombinationImpl::LateCombinationImpl(int branches) {
@@ -68,6 +82,19 @@ std::vector<std::string> TrimodalNetImpl::module_names() const {
   std::vector<std::string> names;
   for (const auto& item : named_children()) names.push_back(item.key());
   return names;
+}
+
+TrimodalNet make_trimodal_net(const NetworkConfig& cfg, std::uint64_t seed) {
+  static std::mutex global_generator;
+  const std::lock_guard<std::mutex> lock(global_generator);
+  torch::manual_seed(seed);
+  return TrimodalNet(cfg);
+}
+
+void TrimodalNetImpl::seed_dropout(std::uint64_t seed) {
+  std::uint64_t stream = 0;
+  for (FusionHead* head : {&oapfem_, &oafem_head_, &pfem_head_})
+    if (*head) (*head)->seed_dropout(splitmix64(seed + ++stream));
 }
 
 torch::Tensor TrimodalNetImpl::forward(const NetworkBatch& batch) {

@@ -3,6 +3,7 @@
 // and the late-fusion variant. Every width comes from NetworkConfig. Private to src/learned.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <torch/nn.h>
@@ -81,15 +82,19 @@ class PfemImpl : public torch::nn::Module {
 TORCH_MODULE(Pfem);
 
 /// OAPFEM (and each branch's head under late fusion): 1x1 convs with BN and ReLU over the fused
-/// feature, dropout, FC to 3, sigmoid: (p_xn, p_yn, d) in [0, 1].
+/// feature, dropout, FC to 3, sigmoid: (p_xn, p_yn, d) in [0, 1]. The dropout draws from the
+/// head's own generator, not LibTorch's global one, so trainings side by side stay reproducible.
 class FusionHeadImpl : public torch::nn::Module {
  public:
   FusionHeadImpl(int in, const HeadConfig& cfg);
   torch::Tensor forward(const torch::Tensor& feature);  ///< B x in -> B x 3
+  /// Restarts the dropout's generator at `seed` (the trainer does it at each epoch).
+  void seed_dropout(std::uint64_t seed);
 
  private:
   torch::nn::Sequential layers_;
-  torch::nn::Dropout dropout_{nullptr};
+  double dropout_ = 0.0;
+  at::Generator dropout_generator_;
   torch::nn::Linear fc_{nullptr};
 };
 TORCH_MODULE(FusionHead);
@@ -121,6 +126,8 @@ class TrimodalNetImpl : public torch::nn::Module {
   const NetworkConfig& config() const { return cfg_; }
   /// Top-level module names, in forward order.
   std::vector<std::string> module_names() const;
+  /// Restarts every head's dropout generator from `seed` (a different stream per head).
+  void seed_dropout(std::uint64_t seed);
 
  private:
   NetworkConfig cfg_;
@@ -130,6 +137,11 @@ class TrimodalNetImpl : public torch::nn::Module {
   LateCombination late_{nullptr};
 };
 TORCH_MODULE(TrimodalNet);
+
+/// A network whose weights are initialized from `seed`. Module constructors draw from LibTorch's
+/// global generator; every network the library builds is built here, under one lock, so that
+/// trainings side by side initialize exactly as they would alone.
+TrimodalNet make_trimodal_net(const NetworkConfig& cfg, std::uint64_t seed);
 
 /// A batch of `batch` random inputs shaped for `cfg` (uniform image, normal pressure, random
 /// ranges and masks), drawn from a generator seeded with `seed`.

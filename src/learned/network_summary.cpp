@@ -31,7 +31,7 @@ ModuleCost cost_of(const std::string& path, const torch::nn::Module& module, con
 
 NetworkSummary summarize_network(const NetworkConfig& cfg) {
   torch::NoGradGuard no_grad;
-  TrimodalNet net(cfg);
+  TrimodalNet net = make_trimodal_net(cfg, 0);
   net->eval();
   const NetworkBatch batch = random_batch(cfg, 1, 1);
   CostRecorder rec;
@@ -56,7 +56,7 @@ struct LatencyProbe::Impl {
 
 LatencyProbe::LatencyProbe(const NetworkConfig& cfg, int threads) : impl_(std::make_unique<Impl>()) {
   if (threads > 0) at::set_num_threads(threads);
-  impl_->net = TrimodalNet(cfg);
+  impl_->net = make_trimodal_net(cfg, 0);
   impl_->net->eval();
   impl_->batch = random_batch(cfg, 1, 1);
 }
@@ -79,7 +79,7 @@ struct TrainingStepProbe::Impl {
 TrainingStepProbe::TrainingStepProbe(const NetworkConfig& cfg, int batch, int threads)
     : impl_(std::make_unique<Impl>()) {
   if (threads > 0) at::set_num_threads(threads);
-  impl_->net = TrimodalNet(cfg);
+  impl_->net = make_trimodal_net(cfg, 0);
   impl_->net->train();
   impl_->batch = random_batch(cfg, batch, 1);
   impl_->target = torch::rand({batch, 3});

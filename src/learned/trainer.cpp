@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -16,6 +15,7 @@
 #include "trifuse/core/splitmix.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/thread_budget.hpp"
 
 namespace trifuse::learned {
 
@@ -90,12 +90,11 @@ nlohmann::json to_json(const EpochRecord& r) {
           {"seconds", r.seconds}};
 }
 
-// Restores the thread count LibTorch had before training.
+// Sets LibTorch's intra-op threads for this thread's training (0: the thread's budget, every core
+// unless the harness runs fits side by side) and restores the count it had before.
 class TorchThreads {
  public:
-  explicit TorchThreads(int n) : previous_(torch::get_num_threads()) {
-    torch::set_num_threads(n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  }
+  explicit TorchThreads(int n) : previous_(torch::get_num_threads()) { torch::set_num_threads(threads_or_budget(n)); }
   ~TorchThreads() { torch::set_num_threads(previous_); }
 
  private:
@@ -173,8 +172,7 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
     throw ModelError("training: the training part has " + std::to_string(train.size()) +
                      " sample(s); BatchNorm needs at least 2 (a smaller validation share, or more data)");
   const TorchThreads threads(opt_.threads);
-  torch::manual_seed(opt_.seed);
-  TrimodalNet net(cfg_), best(cfg_);
+  TrimodalNet net = make_trimodal_net(cfg_, opt_.seed), best = make_trimodal_net(cfg_, opt_.seed);
   auto optimizer = make_optimizer(net, opt_);
   meta = CheckpointMeta{network_yaml(cfg_), recipe_yaml(opt_), data_key};
   nlohmann::json history = nlohmann::json::array();
@@ -191,7 +189,7 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
     meta = old;
     meta.finished = false;
     history = nlohmann::json::parse(old.history_json.empty() ? "[]" : old.history_json);
-    spdlog::info("training: resuming {} after epoch {}", checkpoint_path, old.epochs_done);
+    spdlog::info("{}training: resuming {} after epoch {}", thread_work_label(), checkpoint_path, old.epochs_done);
   }
   const bool stopping = opt_.early_stopping_patience > 0 && !val.empty();
   BatchLoader loader(cache, train, static_cast<std::size_t>(opt_.batch_size), true, opt_.seed, opt_.loader_workers);
@@ -199,7 +197,7 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
   for (int epoch = meta.epochs_done; epoch < opt_.epochs; ++epoch) {
     if (stopping && meta.best_epoch > 0 && epoch - meta.best_epoch >= opt_.early_stopping_patience) break;
     const auto t0 = Clock::now();
-    torch::manual_seed(epoch_seed(opt_.seed, epoch));
+    net->seed_dropout(epoch_seed(opt_.seed, epoch));
     net->train();
     loader.start_epoch(static_cast<std::uint64_t>(epoch));
     if (progress.begin_epoch) progress.begin_epoch(epoch + 1, opt_.epochs, train.size());
@@ -248,9 +246,9 @@ TrimodalNet Trainer::run(const SampleCache& cache, const std::vector<std::size_t
     history.push_back(to_json(rec));
     meta.history_json = history.dump();
     if (!checkpoint_path.empty()) save_checkpoint(checkpoint_path, meta, net, stopping ? &best : nullptr, optimizer.get());
-    spdlog::info("epoch {}/{}: loss {:.5f}, val loss {:.5f}, val RMSE x {:.3f} m y {:.3f} m, direction {:.3f}, "
+    spdlog::info("{}epoch {}/{}: loss {:.5f}, val loss {:.5f}, val RMSE x {:.3f} m y {:.3f} m, direction {:.3f}, "
                  "{:.0f} samples/s, {:.1f} s",
-                 rec.epoch, opt_.epochs, rec.train_loss, rec.val_loss, rec.val_rmse_x_m, rec.val_rmse_y_m,
+                 thread_work_label(), rec.epoch, opt_.epochs, rec.train_loss, rec.val_loss, rec.val_rmse_x_m, rec.val_rmse_y_m,
                  rec.val_direction_accuracy, rec.samples_per_s, rec.seconds);
     if (progress.end_epoch) progress.end_epoch(rec);
   }

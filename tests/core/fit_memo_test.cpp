@@ -1,5 +1,10 @@
 // FitMemo: an estimator configured like one fitted before on the same data is cloned from it,
 // and anything else (other options, other data, no content key, no clone) is fitted.
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "trifuse/core/fit_memo.hpp"
@@ -54,6 +59,50 @@ TEST(FitMemo, TheSameConfigurationOnTheSameDataIsClonedNotFitted) {
   EXPECT_EQ(fits_of(b), 1) << "b is a clone of a's fit, not a second fit";
   EXPECT_EQ(dynamic_cast<const Counting&>(*b).fitted_on, 7u);
   EXPECT_NE(a.get(), b.get());
+  EXPECT_EQ(memo.reused(), 1);
+}
+
+// A fit that stays inside fit() until released, counting every fit of any instance.
+class Held : public Estimator {
+ public:
+  Held(std::atomic<int>& fits, std::promise<void>* entered, std::shared_future<void> release)
+      : fits_(fits), entered_(entered), release_(std::move(release)) {}
+  std::string name() const override { return "held"; }
+  Modalities required() const override { return {}; }
+  void fit(const LabelledSource&) override {
+    ++fits_;
+    if (entered_) entered_->set_value();
+    release_.wait();
+  }
+  std::unique_ptr<Estimator> clone() const override { return std::make_unique<Held>(fits_, nullptr, release_); }
+
+ protected:
+  Estimate estimate_impl(const Observation&) override { return Estimate::invalid("nothing"); }
+
+ private:
+  std::atomic<int>& fits_;
+  std::promise<void>* entered_;
+  std::shared_future<void> release_;
+};
+
+// Fits side by side (the bench's parallel_fits): a second fit of a configuration that is being
+// fitted on another thread waits for it and takes a clone; the configuration is fitted once.
+TEST(FitMemo, AFitUnderWayOnAnotherThreadIsAwaitedNotRepeated) {
+  FitMemo memo;
+  const YAML::Node node = YAML::Load("{type: held}");
+  std::atomic<int> fits{0};
+  std::promise<void> entered, release;
+  const std::shared_future<void> released = release.get_future().share();
+  std::unique_ptr<Estimator> a = std::make_unique<Held>(fits, &entered, released);
+  std::unique_ptr<Estimator> b = std::make_unique<Held>(fits, nullptr, released);
+  std::thread first([&] { memo.fit(a, node, Source(5, "data")); });
+  entered.get_future().wait();  // a is inside its fit
+  std::thread second([&] { memo.fit(b, node, Source(5, "data")); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // time for b to reach the memo
+  release.set_value();
+  first.join();
+  second.join();
+  EXPECT_EQ(fits.load(), 1) << "b waited for a's fit and cloned it";
   EXPECT_EQ(memo.reused(), 1);
 }
 

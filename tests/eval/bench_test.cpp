@@ -107,6 +107,51 @@ TEST(Bench, PipelineMembersRecallTheListedEstimatorsEstimates) {
     if (p.estimator == "fused") EXPECT_GT(p.estimate.timings.recalled_ms, 0.0);
 }
 
+// Fits side by side (parallel_fits, each on its share of the threads) give the predictions and
+// the fit records, in the protocols' and the list's order, of fits one by one; a pipeline fitted
+// beside its member waits for the member's fit instead of fitting it again.
+TEST(Bench, FitsSideBySideGiveTheResultsOfOneByOne) {
+  testing::TempDir tmp;
+  testing::register_test_estimator();
+  const std::string yaml =
+      "name: side\nseed: 3\nthreads: 2\ndatasets:\n  small:\n    dir: " + testing::small_dataset_dir() +
+      "\nprotocols:\n  - type: paper\n  - type: unseen_locations\nconditions: [all, near]\nestimators:\n"
+      "  - type: test_echo_centroid\n    name: centroid\n"
+      "  - type: covariance_weighted\n    name: fused\n"
+      "    members: [{type: test_echo_centroid, name: centroid}, {type: test_echo_centroid, name: short, max_range_m: 1.0}]\n"
+      "  - type: test_echo_centroid\n    name: short\n    max_range_m: 1.0\n";
+  testing::write_text(tmp.str() + "/exp.yaml", yaml);
+  ExperimentConfig cfg = ExperimentConfig::load(tmp.str() + "/exp.yaml");
+  cfg.parallel_fits = 1;
+  const BenchResult one_by_one = run_bench(cfg);
+  cfg.parallel_fits = 2;
+  const BenchResult side_by_side = run_bench(cfg);
+  ASSERT_EQ(one_by_one.fits.size(), 6u);
+  ASSERT_EQ(side_by_side.fits.size(), 6u);
+  for (std::size_t i = 0; i < one_by_one.fits.size(); ++i) {
+    EXPECT_EQ(side_by_side.fits[i].protocol, one_by_one.fits[i].protocol) << i;
+    EXPECT_EQ(side_by_side.fits[i].estimator, one_by_one.fits[i].estimator) << i;
+  }
+  EXPECT_EQ(side_by_side.fits[0].protocol, "paper");
+  EXPECT_EQ(side_by_side.fits[3].protocol, "unseen_locations");
+  ASSERT_EQ(one_by_one.predictions.size(), side_by_side.predictions.size());
+  for (std::size_t i = 0; i < one_by_one.predictions.size(); ++i) {
+    Prediction a = one_by_one.predictions[i], b = side_by_side.predictions[i];
+    a.estimate.timings = b.estimate.timings = {};
+    EXPECT_EQ(prediction_csv_row(a), prediction_csv_row(b)) << i;
+  }
+  EXPECT_EQ(side_by_side.recalled_estimates, one_by_one.recalled_estimates);
+}
+
+TEST(Bench, ConfigRejectsANegativeParallelFits) {
+  testing::TempDir tmp;
+  ExperimentConfig cfg = small_experiment(tmp.str());
+  cfg.parallel_fits = -1;
+  bool named = false;
+  for (const auto& p : cfg.validate()) named = named || p.to_string().find("parallel_fits") != std::string::npos;
+  EXPECT_TRUE(named);
+}
+
 TEST(Bench, BadEstimatorOptionsFailBeforeAnyWork) {
   testing::TempDir tmp;
   ExperimentConfig cfg = small_experiment(tmp.str());

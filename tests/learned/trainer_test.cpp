@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -84,6 +85,26 @@ TEST(Trainer, StopDuringAnEpochThenResumeGivesBitIdenticalWeights) {
   TrimodalNet resumed = Trainer(f.cfg, tiny_recipe(3), f.pre).run(f.cache, f.train, f.val, ck, true, "data", {}, meta);
   EXPECT_EQ(meta.epochs_done, 3);
   expect_identical(straight, resumed);
+}
+
+// The harness trains protocols side by side (parallel_fits): two trainings on two threads at
+// once, with dropout, end with exactly the weights each gets alone. Neither the initialization
+// nor the dropout may draw from a generator the other one shares.
+TEST(Trainer, TwoTrainingsSideBySideGiveTheWeightsOfEachAlone) {
+  Fixture f;
+  TrainOptions other = tiny_recipe(2);
+  other.seed = 7;
+  auto train = [&](const TrainOptions& o) {
+    CheckpointMeta meta;
+    return Trainer(f.cfg, o, f.pre).run(f.cache, f.train, f.val, "", false, "data", {}, meta);
+  };
+  TrimodalNet alone_a = train(tiny_recipe(2)), alone_b = train(other);
+  TrimodalNet side_a{nullptr}, side_b{nullptr};
+  std::thread t([&] { side_b = train(other); });
+  side_a = train(tiny_recipe(2));
+  t.join();
+  expect_identical(alone_a, side_a);
+  expect_identical(alone_b, side_b);
 }
 
 TEST(Trainer, ResumeRefusesAnotherRecipeOrOtherData) {

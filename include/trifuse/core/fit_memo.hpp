@@ -10,12 +10,18 @@
 // content key, or an estimator that cannot clone, is simply fitted.
 //
 // Threads: fit() may be called from several threads, and from inside a fit (a pipeline fitted
-// through the memo fits its members through it): the lock is never held while fitting.
+// through the memo fits its members through it): the lock is never held while fitting. A fit
+// whose key is being fitted on another thread waits for that fit and takes a clone of it, so
+// fits side by side never fit one configuration twice. That wait cannot deadlock: a thread
+// waits for a key only while each key it is fitting encloses that one's configuration (a
+// pipeline around its member), and nesting has no cycles.
 #pragma once
 
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
@@ -39,9 +45,14 @@ class FitMemo {
 
  private:
   mutable std::mutex mutex_;
+  std::condition_variable finished_;
+  std::set<std::string> in_flight_;  ///< keys being fitted now
   std::map<std::string, std::unique_ptr<Estimator>> fitted_;
   int reused_ = 0;
   EstimateMemo estimates_;
+
+  /// Records the fit of `key` (nullptr: none to share) and wakes the fits waiting for it.
+  void settle(const std::string& key, std::unique_ptr<Estimator> fitted);
 };
 
 }  // namespace trifuse

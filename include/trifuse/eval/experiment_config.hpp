@@ -121,6 +121,10 @@ struct ExperimentConfig {
   std::string name = "experiment";
   std::uint64_t seed = 1;       ///< every split draw comes from it
   int threads = 0;              ///< test workers (0: every core)
+  /// Fits run at once, each on an equal share of `threads` (0: up to `threads`; 1: one after
+  /// another), estimator by estimator across the protocols. Tests always run one protocol after
+  /// another, on every thread.
+  int parallel_fits = 0;
   std::string cache_dir = "out/cache";  ///< simulated datasets, by content hash (relative to the working dir)
   std::map<std::string, DatasetSpec> datasets;
   std::vector<ProtocolSpec> protocols;
@@ -146,6 +150,8 @@ struct ExperimentConfig {
     v("name", name, "experiment name (metrics.json, report)");
     v("seed", seed, "seed of every random split");
     v("threads", threads, "test worker threads (0 = all cores)");
+    v("parallel_fits", parallel_fits,
+      "fits run at once, each on its share of the threads (0 = up to threads, 1 = one after another)");
     v("cache_dir", cache_dir, "where simulated datasets are cached by content hash");
     v("datasets", datasets, "name -> {simulate: sim config, set: [overrides]} or {dir: dataset}");
     v("protocols", protocols, "how each dataset is split into training and test");
