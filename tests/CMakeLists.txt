@@ -20,6 +20,10 @@ if(TRIFUSE_BUILD_GEOMETRY)
   endif()
 endif()
 trifuse_add_test_suite(fusion DEPS trifuse::fusion trifuse::core)
+if(TARGET trifuse_fusion_tests)
+  # Fusion tests may include the layer's private headers (persistent_error.hpp) from src/.
+  target_include_directories(trifuse_fusion_tests PRIVATE "${PROJECT_SOURCE_DIR}/src")
+endif()
 if(TRIFUSE_WITH_TORCH)
   # Learned tests may include the layer's private headers (LibTorch modules) from src/.
   trifuse_add_test_suite(learned NEEDS_CLI DEPS trifuse::learned trifuse::eval trifuse::core

@@ -63,25 +63,26 @@ Fleet empty_fleet(std::size_t estimators, int workers) {
   return f;
 }
 
-// Fits estimator i of the config for protocol q into its slots of `f`, once per worker (clones).
-// Estimators on the test data's rig: a cross-domain test moves the head, not the sensors.
-FitRecord fit_into(const ExperimentConfig& cfg, const PlannedProtocol& q, std::size_t i, const BenchProgress& progress,
-                   Fleet& f) {
+// Fits estimator i of the config, built from `node` (its own copy of estimators[i]), for protocol
+// q into its slots of `f`, once per worker (clones). Estimators on the test data's rig: a
+// cross-domain test moves the head, not the sensors.
+FitRecord fit_into(const ExperimentConfig& cfg, const YAML::Node& node, const PlannedProtocol& q, std::size_t i,
+                   const BenchProgress& progress, Fleet& f) {
   const EstimatorRegistry& registry = builtin_registry();
   const SensorRig& rig = q.test->reader->header().rig;
   const std::string path = "estimators[" + std::to_string(i) + "]", protocol = q.spec->result_name();
-  auto first = registry.create(cfg.estimators[i], rig, cfg.source, path, f.memo);
-  FitRecord rec{first->name(), cfg.estimators[i]["type"].as<std::string>(), protocol, q.split.train_count()};
+  auto first = registry.create(node, rig, cfg.source, path, f.memo);
+  FitRecord rec{first->name(), node["type"].as<std::string>(), protocol, q.split.train_count()};
   const auto t0 = Clock::now();
   if (progress.begin) progress.begin("fit " + first->name() + " (" + protocol + ")", q.split.train_count());
-  const std::string key = fit_one(first, cfg.estimators[i], *f.memo, *q.train, q.split, progress);
+  const std::string key = fit_one(first, node, *f.memo, *q.train, q.split, progress);
   f.keys[i] = cfg.eval.share_member_estimates ? key : std::string();
   if (progress.end) progress.end();
   for (std::size_t w = 1; w < f.by_worker.size(); ++w) {
     auto copy = first->clone();
     if (!copy) {
       rec.cloned = false;
-      copy = registry.create(cfg.estimators[i], rig, cfg.source, path);
+      copy = registry.create(node, rig, cfg.source, path);
       fit_one(*copy, *q.train, q.split, BenchProgress{});
     }
     f.by_worker[w][i] = std::move(copy);
@@ -106,9 +107,13 @@ std::vector<Fleet> build_fleets(const ExperimentConfig& cfg, const std::vector<P
   std::vector<Fleet> fleets;
   for (std::size_t k = 0; k < protocols; ++k) fleets.push_back(empty_fleet(n, threads));
   std::vector<FitRecord> records(jobs);  // [protocol * n + estimator]
+  // yaml-cpp nodes are not safe to read from two threads at once: each job builds from its own
+  // deep copy, made here before any thread starts.
+  std::vector<YAML::Node> nodes;
+  for (std::size_t j = 0; j < jobs; ++j) nodes.push_back(YAML::Clone(cfg.estimators[j / protocols]));
   auto fit = [&](std::size_t job, const BenchProgress& p) {
     const std::size_t i = job / protocols, k = job % protocols;
-    records[k * n + i] = fit_into(cfg, plan[k], i, p, fleets[k]);
+    records[k * n + i] = fit_into(cfg, nodes[job], plan[k], i, p, fleets[k]);
   };
   if (side <= 1) {
     for (std::size_t k = 0; k < protocols; ++k)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "members.hpp"
+#include "persistent_error.hpp"
 #include "trifuse/core/config.hpp"
 
 namespace trifuse::fusion {
@@ -25,13 +26,18 @@ std::vector<Problem> KalmanFusionOptions::validate() const {
             "must be > 0 (got " + format_number(adaptive_noise.min_scale) + ")");
   p.require(std::isfinite(adaptive_noise.max_scale) && adaptive_noise.max_scale >= adaptive_noise.min_scale,
             "adaptive_noise.max_scale", "must be finite and >= min_scale (got " + format_number(adaptive_noise.max_scale) + ")");
+  p.require(std::isfinite(error_correlation.fraction) && error_correlation.fraction >= 0 && error_correlation.fraction <= 0.9,
+            "error_correlation.fraction", "must be in [0, 0.9] (got " + format_number(error_correlation.fraction) + ")");
+  p.require(std::isfinite(error_correlation.time_s) && error_correlation.time_s > 0, "error_correlation.time_s",
+            "must be > 0 (got " + format_number(error_correlation.time_s) + ")");
   return p.take();
 }
 
 namespace {
 ConstantVelocityFilter::Options filter_options(const KalmanFusionOptions& o) {
-  return {o.accel_sd_mps2, o.initial_velocity_sd_mps, o.gate_chi2, o.adaptive_noise.window,
-          o.adaptive_noise.min_scale, o.adaptive_noise.max_scale};
+  return {o.accel_sd_mps2,          o.initial_velocity_sd_mps,   o.gate_chi2,
+          o.adaptive_noise.window,  o.adaptive_noise.min_scale,  o.adaptive_noise.max_scale,
+          o.error_correlation.fraction, o.error_correlation.time_s};
 }
 }  // namespace
 
@@ -43,6 +49,14 @@ KalmanFusion::KalmanFusion(const KalmanFusion& other, std::unique_ptr<Members> m
     : MemberFusion(other.name(), std::move(member)), options_(other.options_), filter_(filter_options(options_)) {}
 
 Estimator& KalmanFusion::member() { return members()[0]; }
+
+void KalmanFusion::fit(const LabelledSource& train) {
+  MemberFusion::fit(train);
+  if (!options_.error_correlation.calibrate) return;
+  options_.error_correlation.fraction = persistent_error_fraction(member(), train);
+  filter_ = ConstantVelocityFilter(filter_options(options_));
+  reset();
+}
 
 void KalmanFusion::reset() {
   MemberFusion::reset();

@@ -1,6 +1,7 @@
 // KalmanFusion and its ConstantVelocityFilter: tracking at constant velocity and the timeouts.
 #include <gtest/gtest.h>
 
+#include "fusion/persistent_error.hpp"
 #include "scripted_estimator.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/fusion/constant_velocity_filter.hpp"
@@ -201,11 +202,119 @@ TEST(KalmanFusion, OptionsListEveryProblem) {
   o.timeouts.camera_s = -1;
   o.adaptive_noise.window = -1;
   o.adaptive_noise.max_scale = 0.5;  // below min_scale
+  o.error_correlation.fraction = 0.95;
+  o.error_correlation.time_s = 0;
   const auto p = o.validate();
-  ASSERT_EQ(p.size(), 6u);  // member missing, accel, stay, timeout, window, max_scale
+  ASSERT_EQ(p.size(), 8u);  // member missing, accel, stay, timeout, window, max_scale, fraction, time
   EXPECT_EQ(p[0].key, "member");
   EXPECT_EQ(p[4].key, "adaptive_noise.window");
   EXPECT_EQ(p[5].key, "adaptive_noise.max_scale");
+  EXPECT_EQ(p[6].key, "error_correlation.fraction");
+  EXPECT_EQ(p[7].key, "error_correlation.time_s");
+}
+
+// Sequences of a static target whose member is honest about its total error, but 70 % of that
+// error is a bias drawn once per sequence: frames cannot average it away. Returns the coverage of
+// the filter's 95 % ellipse over frames 10..39 of 150 sequences.
+double coverage_with_persistent_error(double bias_fraction) {
+  Noise n;
+  const double sd = 0.04, rho = 0.7;
+  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sd * sd;
+  ConstantVelocityFilter f({0.01, 0.05, 1e6, 0, 1.0, 100.0, bias_fraction, 1000.0});
+  int covered = 0, counted = 0;
+  for (int seq = 0; seq < 150; ++seq) {
+    f.reset();
+    const Eigen::Vector2d truth(1.0, 1.5);
+    const Eigen::Vector2d bias = std::sqrt(rho) * sd * Eigen::Vector2d(n.normal(), n.normal());
+    for (int k = 0; k < 40; ++k) {
+      const double t = 0.25 * k;
+      const Eigen::Vector2d z = truth + bias + std::sqrt(1 - rho) * sd * Eigen::Vector2d(n.normal(), n.normal());
+      if (!f.initialized()) {
+        f.initialize(t, z, R);
+      } else {
+        f.predict(t);
+        f.update(z, R);
+      }
+      if (k < 10) continue;
+      const Eigen::Vector2d r = f.position_m() - truth;
+      ++counted;
+      covered += r.dot(f.position_covariance_m2().inverse() * r) <= 5.991 ? 1 : 0;
+    }
+  }
+  return static_cast<double>(covered) / counted;
+}
+
+TEST(ConstantVelocityFilter, ABiasThatPersistsOverASequenceKeepsItsCoverageHonest) {
+  const double white = coverage_with_persistent_error(0.0), biased = coverage_with_persistent_error(0.7);
+  EXPECT_LT(white, 0.6) << "a filter that takes the errors as white averages the bias as noise";
+  EXPECT_GE(biased, 0.9) << "white model: " << white;
+  EXPECT_LE(biased, 0.99);
+}
+
+TEST(ConstantVelocityFilter, WithoutABiasFractionTheBiasStaysZero) {
+  ConstantVelocityFilter f({0.01, 0.2, 13.82});
+  f.initialize(0.0, Eigen::Vector2d(1, 2), Eigen::Matrix2d::Identity() * 1e-3);
+  f.predict(1.0);
+  f.update(Eigen::Vector2d(1.1, 2.0), Eigen::Matrix2d::Identity() * 1e-3);
+  EXPECT_EQ(f.bias_m(), Eigen::Vector2d::Zero());
+  const Eigen::Matrix2d bias_cov = f.covariance().bottomRightCorner<2, 2>();
+  EXPECT_EQ(bias_cov, Eigen::Matrix2d::Zero());
+}
+
+// Labelled sequences of a static target at the origin, two frames a second.
+class Sequences : public LabelledSource {
+ public:
+  Sequences(int sequences, int frames) : sequences_(sequences), frames_(frames) {}
+  std::size_t size() const override { return static_cast<std::size_t>(sequences_ * frames_); }
+  void for_each(const Visitor& visit) const override {
+    for (int s = 0; s < sequences_; ++s)
+      for (int k = 0; k < frames_; ++k) {
+        Observation o = obs_at(0.5 * k);
+        o.source = "case" + std::to_string(s);
+        visit(o, GroundTruth{});
+      }
+  }
+
+ private:
+  int sequences_, frames_;
+};
+
+// Estimates the origin with an error of SD 3 cm (claimed honestly), `rho` of whose variance is a
+// bias fixed per sequence (by the source's name).
+class PersistentlyWrong : public Estimator {
+ public:
+  explicit PersistentlyWrong(double rho) : rho_(rho) {}
+  std::string name() const override { return "persistently_wrong"; }
+  Modalities required() const override { return {}; }
+  std::unique_ptr<Estimator> clone() const override { return std::make_unique<PersistentlyWrong>(*this); }
+  void reset() override { bias_set_ = false; }
+
+ protected:
+  Estimate estimate_impl(const Observation&) override {
+    if (!bias_set_) bias_ = std::sqrt(rho_) * kSd * Eigen::Vector2d(noise_.normal(), noise_.normal()), bias_set_ = true;
+    Estimate e;
+    e.valid = true;
+    e.position_world_m = bias_ + std::sqrt(1 - rho_) * kSd * Eigen::Vector2d(noise_.normal(), noise_.normal());
+    e.covariance_m2 = Eigen::Matrix2d::Identity() * kSd * kSd;
+    return e;
+  }
+
+ private:
+  static constexpr double kSd = 0.03;
+  double rho_;
+  Noise noise_;
+  Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();
+  bool bias_set_ = false;
+};
+
+TEST(PersistentErrorFraction, MeasuresTheShareOfTheErrorCommonToASequence) {
+  const Sequences train(200, 20);
+  for (double rho : {0.0, 0.4, 0.8}) {
+    PersistentlyWrong e(rho);
+    EXPECT_NEAR(persistent_error_fraction(e, train), rho, 0.08) << rho;
+  }
+  PersistentlyWrong e(0.5);
+  EXPECT_EQ(persistent_error_fraction(e, Sequences(1, 20)), 0.0) << "one sequence says nothing of the between part";
 }
 
 }  // namespace

@@ -4,7 +4,10 @@
 // that fed the last accepted update is older than its timeout the estimate turns invalid.
 // Directions are smoothed by a forward (hidden Markov) filter with a stay probability. The
 // member's covariance can be rescaled online from the innovations (`adaptive_noise`), so an
-// overconfident member does not make the filter overconfident too.
+// overconfident member does not make the filter overconfident too. The part of the member's
+// error that repeats from frame to frame (`error_correlation`, measured on the training split by
+// default) is carried as a bias, so averaging frames does not make the filter overconfident
+// either.
 #pragma once
 
 #include <array>
@@ -56,6 +59,19 @@ struct KalmanFusionOptions {
       v("max_scale", max_scale, "largest scale of the member's covariance");
     }
   } adaptive_noise;
+  /// The share of the member's error that persists over a sequence (ConstantVelocityFilter's
+  /// bias): fitted from the training split's sequences, or given.
+  struct ErrorCorrelation {
+    double fraction = 0.0;   ///< share rho of the member's covariance that is a slow bias, [0, 0.9]
+    double time_s = 60.0;    ///< its correlation time
+    bool calibrate = true;   ///< fit() measures `fraction` on the training sequences (replacing it)
+    template <class V>
+    void fields(V& v) {
+      v("fraction", fraction, "share of the member's covariance that is a slowly varying bias, in [0, 0.9]");
+      v("time_s", time_s, "correlation time of that bias [s]");
+      v("calibrate", calibrate, "fit() measures the fraction on the training sequences, replacing `fraction`");
+    }
+  } error_correlation;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -68,6 +84,7 @@ struct KalmanFusionOptions {
     v("direction_stay", direction_stay, "probability the action stays the same from one step to the next");
     v("timeouts", timeouts, "per-modality predict-only time limits [s]");
     v("adaptive_noise", adaptive_noise, "online scale of the member's covariance from the innovations");
+    v("error_correlation", error_correlation, "the member's error that persists over a sequence, carried as a bias");
   }
 };
 
@@ -76,6 +93,11 @@ class KalmanFusion : public MemberFusion {
   KalmanFusion(const EstimatorSpec& spec, KalmanFusionOptions options);
   void reset() override;
   std::unique_ptr<Estimator> clone() const override;
+  /// Fits the member, then (error_correlation.calibrate) runs it over each training sequence and
+  /// sets the bias fraction to the share of its normalized error common to a sequence.
+  void fit(const LabelledSource& train) override;
+  /// The bias fraction in use (calibrated by fit(), or as configured).
+  double error_correlation_fraction() const { return options_.error_correlation.fraction; }
 
  protected:
   Estimate fuse(const Observation& obs) override;
