@@ -130,7 +130,7 @@ std::vector<Fleet> build_fleets(const ExperimentConfig& cfg, const std::vector<P
     auto work = [&] {
       try {
         for (std::size_t j = next++; j < jobs; j = next++) {
-          const ThreadBudgetScope budget(share, plan[j % protocols].spec->result_name() + ": ");
+          const ThreadBudgetScope budget(share, plan[j % protocols].spec->result_name() + "/" + estimator_name(nodes[j]) + ": ");
           fit(j, BenchProgress{});
           if (progress.tick) progress.tick(1);
         }

@@ -39,6 +39,12 @@ std::string hex_key(const std::string& text) {
   return hex;
 }
 
+// What this estimator's log lines start with: the harness's label of the fit under way (which
+// names protocol and estimator), else the estimator's name.
+std::string log_prefix(const std::string& name) {
+  return thread_work_label().empty() ? name + ": " : thread_work_label();
+}
+
 // Splits the cache into training and validation indices (TrainOptions::validation).
 void split_validation(const SampleCache& cache, const TrainOptions& o, std::vector<std::size_t>& train,
                       std::vector<std::size_t>& val) {
@@ -185,7 +191,7 @@ void LearnedEstimator::fit(const LabelledSource& source) {
   if (resume && !ckpt.empty() && fs::exists(ckpt)) {
     CheckpointFile file(ckpt);
     if (file.meta().finished) {
-      spdlog::info("{}{}: using the trained checkpoint {}", thread_work_label(), name_, ckpt);
+      spdlog::info("{}using the trained checkpoint {}", log_prefix(name_), ckpt);
       m->load(file);
       impl_ = m;
       return;
@@ -197,8 +203,8 @@ void LearnedEstimator::fit(const LabelledSource& source) {
                                 : SampleCache::open_or_build(o.fit_cache_dir, content, source, *m->pre, workers);
   std::vector<std::size_t> train, val;
   split_validation(cache, o.train, train, val);
-  spdlog::info("{}{}: training on {} samples, validating on {} ({} epochs)", thread_work_label(), name_, train.size(),
-               val.size(), o.train.epochs);
+  spdlog::info("{}training on {} samples, validating on {} ({} epochs)", log_prefix(name_), train.size(), val.size(),
+               o.train.epochs);
   Trainer trainer(m->cfg, o.train, *m->pre);
   CheckpointMeta meta;
   TrimodalNet net = trainer.run(cache, train, val, ckpt, resume, data_key, progress_, meta);

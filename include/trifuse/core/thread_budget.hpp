@@ -15,7 +15,7 @@ namespace trifuse {
 int thread_budget();
 /// `requested` when it is > 0 (an explicit option wins), else thread_budget().
 int threads_or_budget(int requested);
-/// The innermost scope's label ("" outside any), e.g. "unseen_locations: ".
+/// The innermost scope's label ("" outside any), e.g. "unseen_locations/trimodal_net: ".
 const std::string& thread_work_label();
 
 /// Grants `threads` (>= 1) and `label` to the work on the calling thread until it is destroyed.
