@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -31,6 +32,29 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Runs job(j, t) for every j in [0, jobs) on `threads` threads t (the caller's is t = 0), each
+// taking the next job when done with one. After the first exception no new job starts; it is
+// rethrown once all threads are back.
+void on_threads(std::size_t jobs, std::size_t threads, const std::function<void(std::size_t, std::size_t)>& job) {
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto work = [&](std::size_t t) {
+    try {
+      for (std::size_t j = next++; j < jobs; j = next++) job(j, t);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = jobs;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
 
 // Every estimator of the config, fitted on `split`, once per worker.
 struct Fleet {
@@ -124,28 +148,13 @@ std::vector<Fleet> build_fleets(const ExperimentConfig& cfg, const std::vector<P
                          std::to_string(side) + " at a time",
                      jobs);
     const int share = std::max(1, threads / static_cast<int>(side));
-    std::atomic<std::size_t> next{0};
-    std::mutex error_mutex;
-    std::exception_ptr error;
-    auto work = [&] {
-      try {
-        for (std::size_t j = next++; j < jobs; j = next++) {
-          const ThreadBudgetScope budget(share, plan[j % protocols].spec->result_name() + "/" + estimator_name(nodes[j]) + ": ");
-          fit(j, BenchProgress{});
-          if (progress.tick) progress.tick(1);
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = jobs;
-      }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t w = 1; w < side; ++w) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    on_threads(jobs, side, [&](std::size_t j, std::size_t) {
+      const std::string label = plan[j % protocols].spec->result_name() + "/" + estimator_name(nodes[j]) + ": ";
+      const ThreadBudgetScope budget(share, label);
+      fit(j, BenchProgress{});
+      if (progress.tick) progress.tick(1);
+    });
     if (progress.end) progress.end();
-    if (error) std::rethrow_exception(error);
   }
   fits.insert(fits.end(), records.begin(), records.end());
   return fleets;
@@ -207,24 +216,9 @@ std::vector<Prediction> run_test(Fleet& fleet, const OpenDataset& d, const Split
                                  const EvalOptions& eval, const BenchProgress& progress) {
   const std::size_t n_cases = split.test.size();
   std::vector<std::vector<std::vector<Prediction>>> by_case(n_cases);
-  std::atomic<std::size_t> next{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  auto work = [&](std::size_t w) {
-    try {
-      for (std::size_t i = next++; i < n_cases; i = next++)
-        by_case[i] = run_case(fleet.by_worker[w], fleet, d, split.test[i], protocol, eval, progress);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = n_cases;
-    }
-  };
-  std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < fleet.by_worker.size(); ++w) threads.emplace_back(work, w);
-  work(0);
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  on_threads(n_cases, fleet.by_worker.size(), [&](std::size_t i, std::size_t w) {
+    by_case[i] = run_case(fleet.by_worker[w], fleet, d, split.test[i], protocol, eval, progress);
+  });
   std::vector<Prediction> out;
   for (std::size_t e = 0; e < fleet.names.size(); ++e)
     for (auto& c : by_case)
