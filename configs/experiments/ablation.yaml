@@ -21,6 +21,10 @@ report:
   orderings:
     - [trimodal_net, optical_acoustic_net, optical_net]
     - [trimodal_net, baseline2_net, baseline1_net]
+  # Why the reversed orderings are reversed, as measured at seeds 1-3 (issue 8; docs/estimators.md).
+  notes:
+    - "paper, Baseline 2 <= Baseline 1 reversed (0.165 vs 0.101 m near): under the random split a case's test frames share their 32 s pressure window with its training frames, and Baseline 1's CNN pools that per-case signature at least as well as the BiLSTM does."
+    - "unseen_locations, tri-modal <= optical+acoustic and <= Baseline 2 reversed (0.580 vs 0.496 and 0.508 m near): the pressure branch does not transfer to unseen positions (pressure_net near: 0.214 m under paper, 1.352 m here) and the tri-modal head fuses its features; every network is near chance in direction here (0.19-0.33), while acoustic_trilateration alone reaches 0.126 m near."
 estimators:
   - type: learned_net
     name: trimodal_net_s1

@@ -180,6 +180,11 @@ std::string report_markdown(const ExperimentConfig& cfg, const BenchResult& r, c
   direction_tables(s, r);
   s << fusion_vs_members_markdown(cfg, r);
   s << seed_spread_markdown(r, cfg.report);
+  if (!cfg.report.notes.empty()) {
+    s << "## Notes from the experiment file\n\n";
+    for (const auto& note : cfg.report.notes) s << "- " << note << "\n";
+    s << "\n";
+  }
   if (!figures.empty()) {
     s << "## Figures\n\n";
     for (const auto& fig : figures) s << "![" << fig << "](figures/" << fig << ")\n\n";

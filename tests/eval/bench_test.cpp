@@ -152,6 +152,19 @@ TEST(Bench, ConfigRejectsANegativeParallelFits) {
   EXPECT_TRUE(named);
 }
 
+// An experiment file's report.notes reach report.md, after the orderings.
+TEST(Bench, TheExperimentFilesNotesAreInTheReport) {
+  testing::TempDir tmp;
+  ExperimentConfig cfg = small_experiment(tmp.str());
+  cfg.report.notes = {"centroid_short is blind beyond 1 m: its far rows are invalid.", "second note"};
+  write_bench_outputs(tmp.sub("out"), cfg, run_bench(cfg));
+  const std::string report = testing::read_text(tmp.sub("out/report.md"));
+  const auto heading = report.find("## Notes from the experiment file");
+  ASSERT_NE(heading, std::string::npos);
+  EXPECT_NE(report.find("- centroid_short is blind beyond 1 m: its far rows are invalid.\n- second note\n", heading),
+            std::string::npos);
+}
+
 TEST(Bench, BadEstimatorOptionsFailBeforeAnyWork) {
   testing::TempDir tmp;
   ExperimentConfig cfg = small_experiment(tmp.str());

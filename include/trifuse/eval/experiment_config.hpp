@@ -104,11 +104,15 @@ struct ReportOptions {
   /// step against the spread over seeds.
   std::vector<std::vector<std::string>> orderings;
   std::string ordering_condition = "near";  ///< the condition whose RMSE the orderings compare
+  /// What the experiment's author knows of its results (e.g. why an expected ordering does not
+  /// hold, with the numbers that show it); report.md prints them after the orderings.
+  std::vector<std::string> notes;
 
   template <class V>
   void fields(V& v) {
     v("orderings", orderings, "chains of estimator names expected best-first in position RMSE");
     v("ordering_condition", ordering_condition, "condition whose position RMSE the orderings compare");
+    v("notes", notes, "lines report.md prints after the orderings: what the author knows of the results");
   }
 };
 
