@@ -102,7 +102,8 @@ if(TRIFUSE_WITH_TORCH)
   # Private headers (LibTorch modules) live beside the sources, as "learned/xxx.hpp".
   target_include_directories(trifuse_learned PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 endif()
-trifuse_add_layer(fusion PUBLIC_DEPS trifuse::core)
+# spdlog (private): the kalman strategy logs the persistent-error fraction its fit() measured.
+trifuse_add_layer(fusion PUBLIC_DEPS trifuse::core PRIVATE_DEPS spdlog::spdlog)
 set(TRIFUSE_EVAL_ESTIMATOR_LAYERS trifuse::fusion)
 if(TRIFUSE_BUILD_GEOMETRY)
   list(APPEND TRIFUSE_EVAL_ESTIMATOR_LAYERS trifuse::geometry)

@@ -211,12 +211,14 @@ std::vector<std::vector<Prediction>> run_case(std::vector<std::unique_ptr<Estima
   return out;
 }
 
-// The test split on `workers` threads; predictions in estimator, case, frame order.
+// The test split on `workers` threads, each estimate on eval.latency_threads of its own;
+// predictions in estimator, case, frame order.
 std::vector<Prediction> run_test(Fleet& fleet, const OpenDataset& d, const Split& split, const std::string& protocol,
                                  const EvalOptions& eval, const BenchProgress& progress) {
   const std::size_t n_cases = split.test.size();
   std::vector<std::vector<std::vector<Prediction>>> by_case(n_cases);
   on_threads(n_cases, fleet.by_worker.size(), [&](std::size_t i, std::size_t w) {
+    const ThreadBudgetScope budget(eval.latency_threads, "");  // what one estimate() may use
     by_case[i] = run_case(fleet.by_worker[w], fleet, d, split.test[i], protocol, eval, progress);
   });
   std::vector<Prediction> out;

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include <spdlog/spdlog.h>
 
 #include "members.hpp"
 #include "persistent_error.hpp"
 #include "trifuse/core/config.hpp"
+#include "trifuse/core/thread_budget.hpp"
 
 namespace trifuse::fusion {
 
@@ -28,6 +32,10 @@ std::vector<Problem> KalmanFusionOptions::validate() const {
             "adaptive_noise.max_scale", "must be finite and >= min_scale (got " + format_number(adaptive_noise.max_scale) + ")");
   p.require(std::isfinite(error_correlation.fraction) && error_correlation.fraction >= 0 && error_correlation.fraction <= 0.9,
             "error_correlation.fraction", "must be in [0, 0.9] (got " + format_number(error_correlation.fraction) + ")");
+  p.require(error_correlation.frames_per_sequence >= 0 && error_correlation.frames_per_sequence != 1,
+            "error_correlation.frames_per_sequence",
+            "must be 0 (all) or >= 2: the within-sequence spread needs two frames (got " +
+                std::to_string(error_correlation.frames_per_sequence) + ")");
   p.require(std::isfinite(error_correlation.time_s) && error_correlation.time_s > 0, "error_correlation.time_s",
             "must be > 0 (got " + format_number(error_correlation.time_s) + ")");
   return p.take();
@@ -53,7 +61,10 @@ Estimator& KalmanFusion::member() { return members()[0]; }
 void KalmanFusion::fit(const LabelledSource& train) {
   MemberFusion::fit(train);
   if (!options_.error_correlation.calibrate) return;
-  options_.error_correlation.fraction = persistent_error_fraction(member(), train);
+  auto& ec = options_.error_correlation;
+  ec.fraction = persistent_error_fraction(member(), train, static_cast<std::size_t>(ec.frames_per_sequence));
+  spdlog::info("{}{}: the member's persistent error fraction, measured on the training sequences: {:.3f}",
+               thread_work_label(), name(), ec.fraction);
   filter_ = ConstantVelocityFilter(filter_options(options_));
   reset();
 }

@@ -19,16 +19,19 @@ struct SequenceSums {
 
 }  // namespace
 
-double persistent_error_fraction(Estimator& e, const LabelledSource& train) {
+double persistent_error_fraction(Estimator& e, const LabelledSource& train, std::size_t frames_per_sequence) {
   std::map<std::string, SequenceSums> sequences;
   std::string current;
   bool started = false;
+  std::size_t seen = 0;  // frames of the current sequence so far
   train.for_each([&](const Observation& obs, const GroundTruth& truth) {
     if (!started || obs.source != current) {
       e.reset();
       current = obs.source;
       started = true;
+      seen = 0;
     }
+    if (frames_per_sequence > 0 && seen++ >= frames_per_sequence) return;
     const Estimate est = e.estimate(obs);
     if (!est.valid || !is_finite_spd(est.covariance_m2)) return;
     const Eigen::LLT<Eigen::Matrix2d> llt(est.covariance_m2);

@@ -11,7 +11,8 @@ namespace trifuse::fusion {
 /// Runs the fitted `e` over `train` in order, reset at each new observation source (a sequence),
 /// whitens each valid estimate's error by its covariance, n = L^-1 (p - truth), and returns
 /// sigma_b^2 / (sigma_b^2 + sigma_w^2) of n over the sequences, clamped to [0, 0.9]. 0 with fewer
-/// than two sequences or no repeated frames. `e` is reset again at the end.
-double persistent_error_fraction(Estimator& e, const LabelledSource& train);
+/// than two sequences or no repeated frames. `e` is reset again at the end. With
+/// `frames_per_sequence` > 0 only that many first frames of each sequence are estimated.
+double persistent_error_fraction(Estimator& e, const LabelledSource& train, std::size_t frames_per_sequence = 0);
 
 }  // namespace trifuse::fusion

@@ -79,10 +79,17 @@ void split_validation(const SampleCache& cache, const TrainOptions& o, std::vect
 // cached by a training on another count is reused (docs/benchmark.md, "Fits side by side").
 std::string result_options_yaml(const LearnedEstimatorOptions& o) {
   YAML::Node n = config::to_yaml(o);
-  for (const char* k : {"checkpoint", "checkpoint_dir", "resume", "fit_cache_dir", "preprocess_workers", "model"}) n.remove(k);
+  for (const char* k : {"checkpoint", "checkpoint_dir", "resume", "fit_cache_dir", "preprocess_workers", "inference_threads",
+                        "model"}) n.remove(k);
   n["train"].remove("threads");
   n["train"].remove("loader_workers");
   return config::dump(n);
+}
+
+// LibTorch's intra-op thread count for the calling thread (OpenMP keeps it per thread). Set only
+// when it differs: a change also resizes LibTorch's shared worker pool.
+void use_inference_threads(int threads) {
+  if (torch::get_num_threads() != threads) torch::set_num_threads(threads);
 }
 
 }  // namespace
@@ -93,6 +100,7 @@ std::vector<Problem> LearnedEstimatorOptions::validate() const {
   for (double y : covariance_band_upper_y_m) p.require(std::isfinite(y) && y > 0, "covariance_band_upper_y_m", "edges must be > 0");
   p.require(std::isfinite(covariance_floor_m) && covariance_floor_m > 0, "covariance_floor_m", "must be > 0");
   p.require(preprocess_workers >= 0, "preprocess_workers", "must be >= 0");
+  p.require(inference_threads >= 0, "inference_threads", "must be >= 0");
   p.require(!resume || !checkpoint_dir.empty(), "resume", "needs checkpoint_dir");
   p.require(std::isfinite(sensor_checks.black_level) && sensor_checks.black_level >= 0, "sensor_checks.black_level",
             "must be >= 0");
@@ -265,6 +273,7 @@ Estimate LearnedEstimator::estimate_impl(const Observation& obs) {
   if (l.rgb_bytes) decode_image(l, s.rgb.data(), l.heatmap_bytes ? s.heatmap.data() : nullptr, b.image.data());
   b.pressure = s.pressure;
   b.ranges = s.ranges;
+  use_inference_threads(threads_or_budget(m.options.inference_threads));
   torch::InferenceMode guard;
   const torch::Tensor y = m.net->forward(to_network_batch(b, m.cfg, l)).contiguous();
   const float* p = y.data_ptr<float>();

@@ -204,13 +204,15 @@ TEST(KalmanFusion, OptionsListEveryProblem) {
   o.adaptive_noise.max_scale = 0.5;  // below min_scale
   o.error_correlation.fraction = 0.95;
   o.error_correlation.time_s = 0;
+  o.error_correlation.frames_per_sequence = 1;  // no within-sequence spread
   const auto p = o.validate();
-  ASSERT_EQ(p.size(), 8u);  // member missing, accel, stay, timeout, window, max_scale, fraction, time
+  ASSERT_EQ(p.size(), 9u);  // member missing, accel, stay, timeout, window, max_scale, fraction, frames, time
   EXPECT_EQ(p[0].key, "member");
   EXPECT_EQ(p[4].key, "adaptive_noise.window");
   EXPECT_EQ(p[5].key, "adaptive_noise.max_scale");
   EXPECT_EQ(p[6].key, "error_correlation.fraction");
-  EXPECT_EQ(p[7].key, "error_correlation.time_s");
+  EXPECT_EQ(p[7].key, "error_correlation.frames_per_sequence");
+  EXPECT_EQ(p[8].key, "error_correlation.time_s");
 }
 
 // Sequences of a static target whose member is honest about its total error, but 70 % of that
@@ -288,9 +290,11 @@ class PersistentlyWrong : public Estimator {
   Modalities required() const override { return {}; }
   std::unique_ptr<Estimator> clone() const override { return std::make_unique<PersistentlyWrong>(*this); }
   void reset() override { bias_set_ = false; }
+  int calls = 0;  ///< estimates made
 
  protected:
   Estimate estimate_impl(const Observation&) override {
+    ++calls;
     if (!bias_set_) bias_ = std::sqrt(rho_) * kSd * Eigen::Vector2d(noise_.normal(), noise_.normal()), bias_set_ = true;
     Estimate e;
     e.valid = true;
@@ -315,6 +319,12 @@ TEST(PersistentErrorFraction, MeasuresTheShareOfTheErrorCommonToASequence) {
   }
   PersistentlyWrong e(0.5);
   EXPECT_EQ(persistent_error_fraction(e, Sequences(1, 20)), 0.0) << "one sequence says nothing of the between part";
+}
+
+TEST(PersistentErrorFraction, OnTheFirstFramesOfEachSequenceEstimatesOnlyThoseAndMeasuresTheSame) {
+  PersistentlyWrong e(0.6);
+  EXPECT_NEAR(persistent_error_fraction(e, Sequences(200, 20), 5), 0.6, 0.08);
+  EXPECT_EQ(e.calls, 200 * 5);
 }
 
 }  // namespace

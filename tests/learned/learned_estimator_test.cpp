@@ -3,13 +3,16 @@
 #include "trifuse/learned/learned_estimator.hpp"
 
 #include <filesystem>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <torch/torch.h>
 
 #include "learned_fixtures.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/thread_budget.hpp"
 
 namespace trifuse::learned {
 namespace {
@@ -54,6 +57,28 @@ TEST(LearnedEstimator, FitTrainsAndEveryEstimateIsHonest) {
   EXPECT_TRUE(copy->estimate(o).position_world_m.isApprox(e.estimate(o).position_world_m, 0.0));
 }
 
+// Each estimate runs LibTorch on its thread's budget (a bench test worker's latency_threads),
+// and an explicit inference_threads wins over the budget.
+TEST(LearnedEstimator, AnEstimateRunsOnItsThreadsBudget) {
+  LearnedEstimatorOptions o = tiny_options();
+  LearnedEstimator budgeted("net", o, SensorRig::paper_default(), "");
+  budgeted.fit(testing::source(3, 8));
+  o.inference_threads = 2;
+  LearnedEstimator explicit_two("net", o, SensorRig::paper_default(), "");
+  explicit_two.fit(testing::source(3, 8));
+  const auto threads_after_estimate = [](Estimator& e) {
+    int n = 0;
+    std::thread([&] {
+      const ThreadBudgetScope budget(1, "");
+      EXPECT_TRUE(e.estimate(testing::observation(1, 0)).valid);
+      n = torch::get_num_threads();
+    }).join();
+    return n;
+  };
+  EXPECT_EQ(threads_after_estimate(budgeted), 1);
+  EXPECT_EQ(threads_after_estimate(explicit_two), 2);
+}
+
 TEST(LearnedEstimator, AWindowOfAnotherShapeIsAnInvalidEstimateNamingBoth) {
   LearnedEstimator e("net", tiny_options(), SensorRig::paper_default(), "");
   e.fit(testing::source(3, 8));
@@ -92,13 +117,13 @@ TEST(LearnedEstimator, ASecondFitOnTheSameDataLoadsTheCachedCheckpoint) {
 }
 
 TEST(LearnedEstimator, BadOptionsAreListedTogether) {
-  YAML::Node n = YAML::Load("{train: {epochs: 0, batch_size: 0}, covariance_floor_m: -1}");
+  YAML::Node n = YAML::Load("{train: {epochs: 0, batch_size: 0}, covariance_floor_m: -1, inference_threads: -1}");
   try {
     config::load<LearnedEstimatorOptions>(n, "exp.yaml", "estimators[0]");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    for (const char* key : {"train.epochs", "train.batch_size", "covariance_floor_m"})
+    for (const char* key : {"train.epochs", "train.batch_size", "covariance_floor_m", "inference_threads"})
       EXPECT_NE(m.find(key), std::string::npos) << key << " missing in: " << m;
   }
 }

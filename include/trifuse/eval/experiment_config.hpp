@@ -78,7 +78,7 @@ struct EvalOptions {
   double in_view_min = 0.5;       ///< condition `in_view`: at least this share of the envelope in the image
   double wake_rms_ratio = 2.0;    ///< `wake`: window RMS / still-water SD at the strongest port
   double range_noise_window_m = 0.05;  ///< CRLB: a ranger's echoes within this of their median measure its noise
-  int latency_threads = 1;        ///< threads an estimator may use inside one estimate() (informational)
+  int latency_threads = 1;        ///< threads an estimator may use inside one estimate() (its thread budget)
   /// A pipeline's member configured and fitted like an estimator of the list takes that
   /// estimator's estimate of the same observation instead of computing it again (EstimateMemo);
   /// its time is still charged to the pipeline's latency.

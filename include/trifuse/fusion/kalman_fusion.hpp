@@ -65,11 +65,13 @@ struct KalmanFusionOptions {
     double fraction = 0.0;   ///< share rho of the member's covariance that is a slow bias, [0, 0.9]
     double time_s = 60.0;    ///< its correlation time
     bool calibrate = true;   ///< fit() measures `fraction` on the training sequences (replacing it)
+    int frames_per_sequence = 10;  ///< the first frames of each training sequence it measures on (0: all)
     template <class V>
     void fields(V& v) {
       v("fraction", fraction, "share of the member's covariance that is a slowly varying bias, in [0, 0.9]");
       v("time_s", time_s, "correlation time of that bias [s]");
       v("calibrate", calibrate, "fit() measures the fraction on the training sequences, replacing `fraction`");
+      v("frames_per_sequence", frames_per_sequence, "first frames of each training sequence it is measured on (0: all)");
     }
   } error_correlation;
 

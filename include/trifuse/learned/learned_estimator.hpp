@@ -60,6 +60,9 @@ struct LearnedEstimatorOptions {
   std::vector<double> covariance_band_upper_y_m = {1.3, 2.4};
   double covariance_floor_m = 0.005;  ///< added in quadrature to every band's sigma
   int preprocess_workers = 0;         ///< threads preprocessing the training set (0: every core)
+  /// LibTorch intra-op threads of one estimate() on the calling thread. 0: the thread's budget,
+  /// which is every core in vehicle software and `eval.latency_threads` in a bench test worker.
+  int inference_threads = 0;
   SensorCheckOptions sensor_checks;
 
   std::vector<Problem> validate() const;
@@ -75,6 +78,7 @@ struct LearnedEstimatorOptions {
     v("covariance_band_upper_y_m", covariance_band_upper_y_m, "upper edges of the covariance's y bands [m]");
     v("covariance_floor_m", covariance_floor_m, "added in quadrature to every band's sigma [m]");
     v("preprocess_workers", preprocess_workers, "threads preprocessing the training set (0: every core)");
+    v("inference_threads", inference_threads, "LibTorch threads of one estimate (0: the thread's budget)");
     v("sensor_checks", sensor_checks);
   }
 };
