@@ -63,8 +63,9 @@ void KalmanFusion::fit(const LabelledSource& train) {
   if (!options_.error_correlation.calibrate) return;
   auto& ec = options_.error_correlation;
   ec.fraction = persistent_error_fraction(member(), train, static_cast<std::size_t>(ec.frames_per_sequence));
-  spdlog::info("{}{}: the member's persistent error fraction, measured on the training sequences: {:.3f}",
-               thread_work_label(), name(), ec.fraction);
+  const std::string& label = thread_work_label();  // "protocol/estimator: " inside the bench
+  spdlog::info("{}the member's persistent error fraction, measured on the training sequences: {:.3f}",
+               label.empty() ? name() + ": " : label, ec.fraction);
   filter_ = ConstantVelocityFilter(filter_options(options_));
   reset();
 }
