@@ -233,24 +233,33 @@ PipelineResult StereoPipeline::run(const StereoImages& images, bool keep_images)
       const double dz = p.z() - z_target;
       if (dz > fo.post_above_m) {
         high.push_back(p);
-        if (fo.suppress_posts)
-          for (int k = std::max(0, u - du); k <= std::min(disp.cols - 1, u + du); ++k) post_cell(k, d) = 1;
+        for (int k = std::max(0, u - du); k <= std::min(disp.cols - 1, u + du); ++k) post_cell(k, d) = 1;
       } else if (dz >= -fo.band_below_m && dz <= fo.band_above_m) {
         band.push_back({Eigen::Vector4f(p.x(), p.y(), p.z(), lg.at<unsigned char>(v, u)), u, d});
       }
     }
   }
-  std::vector<Eigen::Vector4f> points;
-  points.reserve(band.size());
-  for (const auto& b : band) {
+  // A band point in a post's (column, disparity) cells is the foot of a post.
+  auto beneath_post = [&](int u, float d) {
     bool is_post = false;
     for (float dd = -static_cast<float>(fo.post_dd_px); dd <= fo.post_dd_px + 1e-6f && !is_post; dd += 0.5f)
-      is_post = post_cell(b.u, b.d + dd) != 0;
-    if (!is_post) points.push_back(b.p);
-  }
+      is_post = post_cell(u, d + dd) != 0;
+    return is_post;
+  };
+  std::vector<Eigen::Vector4f> points;
+  points.reserve(band.size());
+  for (const auto& b : band)
+    if (!fo.suppress_posts || !beneath_post(b.u, b.d)) points.push_back(b.p);
   result.stages_ms.emplace_back("foreground", ms_since(t0));
   t0 = std::chrono::steady_clock::now();
-  ClusterSearch search = find_target_cluster(points, *g, options_.cluster);
+  const Eigen::Isometry3d T_rect_world = g->T_world_rect.inverse();
+  const UnderPost under_post = [&](const Eigen::Vector3d& p_world) {
+    const Eigen::Vector3d pc = T_rect_world * p_world;
+    if (!(pc.z() > 0)) return false;
+    const int u = static_cast<int>(std::lround(g->cx_px + g->focal_px * pc.x() / pc.z()));
+    return u >= 0 && u < disp.cols && beneath_post(u, static_cast<float>(fb / pc.z()));
+  };
+  ClusterSearch search = find_target_cluster(points, *g, options_.cluster, under_post);
   result.stages_ms.emplace_back("cluster", ms_since(t0));
   result.clusters = search.clusters;
   if (keep_images) result.candidates = search.candidates;

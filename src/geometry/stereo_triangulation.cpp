@@ -77,6 +77,8 @@ std::vector<Problem> StereoClusterOptions::validate() const {
   p.require(min_width_m >= 0, "min_width_m", "must be >= 0 (got " + format_number(min_width_m) + ")");
   p.require(min_height_m >= 0, "min_height_m", "must be >= 0 (got " + format_number(min_height_m) + ")");
   p.require(max_width_m > min_width_m, "max_width_m", "must be > min_width_m (got " + format_number(max_width_m) + ")");
+  p.require(max_under_post_share > 0 && max_under_post_share <= 1, "max_under_post_share",
+            "must be in (0, 1] (got " + format_number(max_under_post_share) + ")");
   return p.take();
 }
 

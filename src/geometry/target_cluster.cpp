@@ -102,10 +102,16 @@ ClusterMeasurement measure(const Cloud& cloud, const pcl::PointIndices& idx, con
   return m;
 }
 
+double under_post_share(const ClusterMeasurement& m, const UnderPost& under_post) {
+  int under = 0;
+  for (const auto& p : m.points_world_m) under += under_post(p.head<3>().cast<double>()) ? 1 : 0;
+  return m.points_world_m.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(m.points_world_m.size());
+}
+
 }  // namespace
 
 ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, const StereoGeometry& g,
-                                  const StereoClusterOptions& o) {
+                                  const StereoClusterOptions& o, const UnderPost& under_post) {
   ClusterSearch out;
   if (static_cast<int>(points.size()) < o.min_cluster_points) {
     out.reason = "no target: too few foreground points";
@@ -158,6 +164,13 @@ ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, co
     if (m.height_m < o.min_height_m) {
       rejected = "flatter than " + format_number(o.min_height_m) + " m";
       continue;
+    }
+    if (under_post && o.max_under_post_share < 1.0) {
+      const double share = under_post_share(m, under_post);
+      if (share > o.max_under_post_share) {
+        rejected = format_number(share) + " of it beneath foreground above the hull (a frame post)";
+        continue;
+      }
     }
     if (m.points > best_points) {
       best_points = m.points;

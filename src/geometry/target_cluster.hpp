@@ -4,6 +4,8 @@
 // be the hull, the most points among those.
 #pragma once
 
+#include <functional>
+
 #include <string>
 #include <vector>
 
@@ -22,10 +24,14 @@ struct ClusterSearch {
   double tolerance_m = 0;                      ///< the clustering tolerance used
 };
 
+/// Tells whether a world point [m] lies beneath foreground above the hull (a frame post).
+using UnderPost = std::function<bool(const Eigen::Vector3d& point_world_m)>;
+
 /// Clusters `points` (the foreground, already cropped: world x, y, z [m] and the left image's grey
 /// level) and summarises the target cluster. `g` gives the camera (to measure depth, lateral
-/// extent and image borders).
+/// extent and image borders); `under_post`, when given, rejects clusters that are mostly beneath
+/// a post (options.max_under_post_share).
 ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, const StereoGeometry& g,
-                                  const StereoClusterOptions& options);
+                                  const StereoClusterOptions& options, const UnderPost& under_post = {});
 
 }  // namespace trifuse::geometry

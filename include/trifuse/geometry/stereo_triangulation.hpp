@@ -130,6 +130,10 @@ struct StereoClusterOptions {
   double min_width_m = 0.04;             ///< a hull cluster is at least this wide (frame posts are 0.02 m)
   double max_width_m = 0.45;             ///< ... and at most this wide across the line of sight
   double min_height_m = 0.04;            ///< ... and at least this tall (streaks of mismatches are flat)
+  /// ... and at most this share of its points beneath foreground above the hull: a cluster that
+  /// is almost all the foot of something rising above the leader is a frame post, not the hull
+  /// (the mount's posts flank the hull; 1 turns the test off)
+  double max_under_post_share = 0.95;
   PostSearchOptions posts;               ///< the mount's posts, for the heading
 
   std::vector<Problem> validate() const;
@@ -144,6 +148,8 @@ struct StereoClusterOptions {
     v("min_width_m", min_width_m, "narrower clusters (frame posts) are not the target [m]");
     v("max_width_m", max_width_m, "wider clusters are not the target [m]");
     v("min_height_m", min_height_m, "flatter clusters (mismatch streaks, the crossbar) are not the target [m]");
+    v("max_under_post_share", max_under_post_share,
+      "clusters with more of their points beneath foreground above the hull are frame posts (1: off)");
     v("posts", posts, "the search for the mount's two posts (heading)");
   }
 };
