@@ -1,7 +1,8 @@
 # The paper's ablation and comparison tables (issue 8): pressure only, optical only,
 # optical+acoustic, tri-modal, Baseline 1 (pure-CNN pressure encoder) and Baseline 2 (late
 # fusion), each trained with 3 seeds (weights, batch order, augmentation: `train.seed`) under the
-# paper's random split and unseen locations, on the quick profile with learned.yaml's CPU recipe.
+# paper's random split and unseen locations, on the quick profile with learned.yaml's CPU recipe as it
+# was before its loss weights (lambda 1, 1, 1: the weights these 36 networks were trained with).
 # report.md's "Spread over seeds" section gives mean +- SD over the seeds and judges the paper's
 # orderings (below) against that spread. 36 trainings: about 3 hours on this 2-core machine;
 # trained checkpoints are cached in out/cache/fits, so an interrupted run loses at most the

@@ -5,7 +5,9 @@
 # training. `trifuse bench configs/experiments/learned.yaml --print-config` shows every key.
 #
 # The recipe: AdamW with a one-cycle schedule (the paper's SGD/step recipe is TrainOptions'
-# default, used by paper_recipe.yaml); 112 px; frames held out for validation and calibration.
+# default, used by paper_recipe.yaml); 112 px; the position's loss weighted 4x against the
+# direction's; frames held out for validation and calibration. ablation.yaml keeps the weights
+# at 1, with which its 36 networks were trained.
 name: learned
 seed: 1
 datasets:
@@ -29,6 +31,7 @@ estimators:
       weight_decay: 0.01
       schedule: one_cycle
       one_cycle_warmup: 0.25
+      lambda: [4.0, 4.0, 1.0]   # position weighted 4x against d (docs/estimators.md, "Loss weights")
       validation: frames
       validation_every: 10
       seed: 1

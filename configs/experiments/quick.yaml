@@ -31,6 +31,7 @@ estimators:
       weight_decay: 0.01
       schedule: one_cycle
       one_cycle_warmup: 0.25
+      lambda: [4.0, 4.0, 1.0]   # position weighted 4x against d (docs/estimators.md, "Loss weights")
       validation: frames
       validation_every: 10
       seed: 1
