@@ -2,7 +2,8 @@
 # default CPU recipe against one change at a time, under unseen_locations, beside the classical
 # estimators (which have no training locations to overfit) and a fusion pipeline over the
 # network calibrated on held-out locations.
-#   trimodal_net          the default recipe (learned.yaml, quick.yaml): validation on frames
+#   trimodal_net          learned.yaml's recipe as measured here, before its loss weights
+#                         (lambda 1, 1, 1): validation on frames
 #   trimodal_val_loc      validation on whole held-out locations, early stopping (patience 2)
 #                         keeping the best epoch; the covariance is calibrated there too, so it
 #                         says what the network's error is at a location it has not seen
@@ -11,7 +12,7 @@
 #   trimodal_wd           weight decay 0.05 instead of 0.01
 # (No YAML merge keys: yaml-cpp reads `<<` as a plain key, so each recipe is spelled out.)
 # `trifuse bench configs/experiments/generalization.yaml` (about 4 trainings of 6 min each on
-# the idle 2-core machine; trimodal_net comes from the fit cache when quick.yaml ran before).
+# the idle 2-core machine).
 name: generalization
 seed: 1
 datasets:

@@ -2,7 +2,7 @@
 # simulator's offgrid variant (126 cases at random positions and headings jittered by 5 degrees,
 # none on the grid) and tested on exactly the grid cases unseen_locations holds out
 # (`test_locations: held_out`), so its scores sit beside generalization.yaml's. Same recipe as
-# learned.yaml; the classical estimators fit on the same offgrid data.
+# generalization.yaml's trimodal_net (lambda 1, 1, 1, as measured); the classical estimators fit on the same offgrid data.
 #   trifuse bench configs/experiments/generalization_offgrid.yaml   (one training of about 8 min idle)
 name: generalization_offgrid
 seed: 1

@@ -2,8 +2,8 @@
 # keeps where the beams point but almost none of the range (at 2.4 m against 2.6 m the cone's
 # cross-section projects to nearly the same blob), while the echo itself is good to millimetres.
 # trimodal_ranges_net's fusion head also receives the valid ranges and their masks. Both networks
-# are trained with learned.yaml's CPU recipe; trimodal_net's checkpoint is the one learned.yaml
-# and quick.yaml cache. Compare p_y above all on the far rows (report.md, per-row tables).
+# are trained with learned.yaml's CPU recipe as it was when they were measured (loss weights
+# lambda 1, 1, 1). Compare p_y above all on the far rows (report.md, per-row tables).
 name: ranges
 seed: 1
 datasets:
