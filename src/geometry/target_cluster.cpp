@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
 
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
@@ -148,27 +150,28 @@ ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, co
     return out;
   }
   int best_points = 0;
-  std::string rejected;
+  std::map<std::string, int> rejected;  // why, and how many clusters for that reason
   for (const auto& c : clusters) {
     ClusterMeasurement m = measure(*cloud, c, g);
     out.candidates.push_back(m);
     const double width = m.lateral_max_m - m.lateral_min_m;
     if (width < o.min_width_m) {
-      rejected = "narrower than " + format_number(o.min_width_m) + " m (a frame post?)";
+      ++rejected["narrower than " + format_number(o.min_width_m) + " m (a frame post?)"];
       continue;
     }
     if (width > o.max_width_m) {
-      rejected = "wider than " + format_number(o.max_width_m) + " m";
+      ++rejected["wider than " + format_number(o.max_width_m) + " m"];
       continue;
     }
     if (m.height_m < o.min_height_m) {
-      rejected = "flatter than " + format_number(o.min_height_m) + " m";
+      ++rejected["flatter than " + format_number(o.min_height_m) + " m"];
       continue;
     }
     if (under_post && o.max_under_post_share < 1.0) {
       const double share = under_post_share(m, under_post);
       if (share > o.max_under_post_share) {
-        rejected = format_number(share) + " of it beneath foreground above the hull (a frame post)";
+        ++rejected["beneath foreground above the hull, more than " + format_number(o.max_under_post_share) +
+                   " of it (a frame post)"];
         continue;
       }
     }
@@ -177,7 +180,11 @@ ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, co
       out.cluster = m;
     }
   }
-  if (!out.cluster) out.reason = "no target: every cluster rejected, e.g. " + rejected;
+  if (!out.cluster) {
+    out.reason = "no target: every cluster rejected:";
+    const char* sep = " ";
+    for (const auto& [why, n] : rejected) out.reason += sep + std::to_string(n) + " " + why, sep = "; ";
+  }
   return out;
 }
 
