@@ -110,6 +110,18 @@ double under_post_share(const ClusterMeasurement& m, const UnderPost& under_post
   return m.points_world_m.empty() ? 0.0 : static_cast<double>(under) / static_cast<double>(m.points_world_m.size());
 }
 
+// Why the cluster `m` cannot be the hull, or "" when it can.
+std::string why_not_the_hull(const ClusterMeasurement& m, const StereoClusterOptions& o, const UnderPost& under_post) {
+  const double width = m.lateral_max_m - m.lateral_min_m;
+  if (width < o.min_width_m) return "narrower than " + format_number(o.min_width_m) + " m (a frame post?)";
+  if (width > o.max_width_m) return "wider than " + format_number(o.max_width_m) + " m";
+  if (m.height_m < o.min_height_m) return "flatter than " + format_number(o.min_height_m) + " m";
+  if (under_post && o.max_under_post_share < 1.0 && under_post_share(m, under_post) > o.max_under_post_share)
+    return "beneath foreground above the hull, more than " + format_number(o.max_under_post_share) +
+           " of it (a frame post)";
+  return "";
+}
+
 }  // namespace
 
 ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, const StereoGeometry& g,
@@ -154,26 +166,9 @@ ClusterSearch find_target_cluster(const std::vector<Eigen::Vector4f>& points, co
   for (const auto& c : clusters) {
     ClusterMeasurement m = measure(*cloud, c, g);
     out.candidates.push_back(m);
-    const double width = m.lateral_max_m - m.lateral_min_m;
-    if (width < o.min_width_m) {
-      ++rejected["narrower than " + format_number(o.min_width_m) + " m (a frame post?)"];
+    if (std::string why = why_not_the_hull(m, o, under_post); !why.empty()) {
+      ++rejected[why];
       continue;
-    }
-    if (width > o.max_width_m) {
-      ++rejected["wider than " + format_number(o.max_width_m) + " m"];
-      continue;
-    }
-    if (m.height_m < o.min_height_m) {
-      ++rejected["flatter than " + format_number(o.min_height_m) + " m"];
-      continue;
-    }
-    if (under_post && o.max_under_post_share < 1.0) {
-      const double share = under_post_share(m, under_post);
-      if (share > o.max_under_post_share) {
-        ++rejected["beneath foreground above the hull, more than " + format_number(o.max_under_post_share) +
-                   " of it (a frame post)"];
-        continue;
-      }
     }
     if (m.points > best_points) {
       best_points = m.points;
