@@ -1,5 +1,6 @@
 # The longer CPU recipe (issue 7): the tri-modal network alone, 25 epochs of AdamW with a
-# one-cycle schedule at 112 px with light augmentation, under the paper's random split and unseen
+# one-cycle schedule at 112 px with light augmentation and the position's loss weighted 4x
+# against the direction's, under the paper's random split and unseen
 # locations. About 25-50 minutes of training per protocol on this 2-core machine (trifuse train
 # shows the epochs: `trifuse train configs/experiments/learned_long.yaml --protocol paper --out
 # out/train/long`); the trained checkpoints are cached in out/cache/fits.
@@ -26,6 +27,7 @@ estimators:
       weight_decay: 0.01
       schedule: one_cycle
       one_cycle_warmup: 0.25
+      lambda: [4.0, 4.0, 1.0]   # as learned.yaml's recipe (docs/estimators.md, "Loss weights")
       validation: frames
       validation_every: 10
       seed: 1
