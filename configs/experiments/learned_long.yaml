@@ -1,7 +1,8 @@
-# The longer CPU recipe (issue 7): the tri-modal network alone, 25 epochs of AdamW with a
+# The longer CPU recipe (issue 7): the tri-modal network alone, 40 epochs of AdamW with a
 # one-cycle schedule at 112 px with light augmentation and the position's loss weighted 4x
 # against the direction's, under the paper's random split and unseen
-# locations. About 25-50 minutes of training per protocol on this 2-core machine (trifuse train
+# locations. About 40 minutes of training per protocol alone on this 2-core machine, 56 beside
+# other work (trifuse train
 # shows the epochs: `trifuse train configs/experiments/learned_long.yaml --protocol paper --out
 # out/train/long`); the trained checkpoints are cached in out/cache/fits.
 name: learned_long
@@ -20,7 +21,7 @@ estimators:
     model: ../models/trimodal.yaml
     fit_cache_dir: out/cache/fits
     train:
-      epochs: 25
+      epochs: 40
       batch_size: 64
       optimizer: adamw
       learning_rate: 0.002
