@@ -288,12 +288,12 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
   // then the tests, one protocol after another with every thread.
   std::vector<PlannedProtocol> plan;
   for (const auto& spec : cfg.protocols) {
-    const std::string ds = spec.dataset.empty() ? cfg.datasets.begin()->first : spec.dataset;
+    const std::string ds = cfg.fitted_dataset(spec);
     const OpenDataset& d = ensure_open(ds);
     const OpenDataset& t = spec.test_dataset.empty() ? d : ensure_open(spec.test_dataset);
     const data::ObservationOptions obs_options;
     Split split = spec.cross_dataset()
-                      ? make_cross_split(spec, d.cases, t.cases, cfg.seed)
+                      ? make_cross_split(spec, d.cases, t.cases, cfg.seed, ds == spec.test_dataset)
                       : make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
     spdlog::info("protocol {}: {} training observations on {}, {} test observations on {}", spec.result_name(),
                  split.train_count(), ds, split.test_count(), spec.test_dataset.empty() ? ds : spec.test_dataset);

@@ -43,8 +43,8 @@ std::vector<Problem> ProtocolSpec::validate() const {
   p.require(max_test_frames_per_case >= 0, "max_test_frames_per_case", "must be >= 0");
   p.require(test_locations == "all" || test_locations == "held_out", "test_locations",
             "must be all or held_out (got '" + test_locations + "')");
-  p.require(test_locations == "all" || type == "offgrid" || type == "pool_to_river", "test_locations",
-            "held_out applies to offgrid and pool_to_river");
+  p.require(test_locations == "all" || type == "offgrid" || type == "pool_to_river" || type == "trajectory",
+            "test_locations", "held_out applies to offgrid, pool_to_river and trajectory");
   return p.take();
 }
 
@@ -56,6 +56,11 @@ std::vector<Problem> EvalOptions::validate() const {
   p.require(range_noise_window_m > 0, "range_noise_window_m", "must be > 0");
   p.require(latency_threads >= 1, "latency_threads", "must be >= 1");
   return p.take();
+}
+
+std::string ExperimentConfig::fitted_dataset(const ProtocolSpec& protocol) const {
+  if (!protocol.dataset.empty() || datasets.empty()) return protocol.dataset;
+  return datasets.begin()->first;
 }
 
 std::vector<Problem> ExperimentConfig::validate() const {
@@ -77,6 +82,11 @@ std::vector<Problem> ExperimentConfig::validate() const {
       p.require(datasets.count(pr.dataset) != 0, key + ".dataset", "unknown dataset '" + pr.dataset + "'");
     p.require(pr.test_dataset.empty() || datasets.count(pr.test_dataset) != 0, key + ".test_dataset",
               "unknown dataset '" + pr.test_dataset + "'");
+    if (pr.cross_dataset() && fitted_dataset(pr) == pr.test_dataset)
+      p.require(pr.type != "faults" && pr.test_locations == "held_out", key + ".test_locations",
+                "dataset and test_dataset are both '" + pr.test_dataset +
+                    "': set test_locations: held_out, so that the held-out locations are tested and the others fitted "
+                    "on (faults needs its faulty twin)");
     p.require(protocol_names.insert(pr.result_name()).second, key + ".name",
               "protocol name '" + pr.result_name() + "' is used twice");
   }

@@ -112,7 +112,7 @@ Split unseen_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>
 }  // namespace
 
 Split make_cross_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& train_cases,
-                       const std::vector<data::CaseReader>& test_cases, std::uint64_t seed) {
+                       const std::vector<data::CaseReader>& test_cases, std::uint64_t seed, bool one_dataset) {
   Split s;
   auto all_frames = [](const data::CaseReader& c) {
     std::vector<std::size_t> f(c.frame_count());
@@ -120,10 +120,15 @@ Split make_cross_split(const ProtocolSpec& spec, const std::vector<data::CaseRea
     return f;
   };
   if (spec.type != "faults") {
-    for (std::size_t c = 0; c < train_cases.size(); ++c)
-      if (train_cases[c].frame_count()) s.train.push_back({c, all_frames(train_cases[c])});
     std::vector<bool> tested(test_cases.size(), true);
     if (spec.test_locations == "held_out") tested = held_out_locations(spec, test_cases);
+    if (one_dataset && spec.test_locations != "held_out")
+      throw ConfigError({"protocol " + spec.result_name() +
+                         ": fitting and testing on one dataset needs test_locations: held_out"});
+    for (std::size_t c = 0; c < train_cases.size(); ++c)
+      if (train_cases[c].frame_count() && !(one_dataset && tested[c])) s.train.push_back({c, all_frames(train_cases[c])});
+    if (s.train.empty())
+      throw ConfigError({"protocol " + spec.result_name() + ": the pattern leaves no location of the dataset to fit on"});
     for (std::size_t c = 0; c < test_cases.size(); ++c)
       if (tested[c] && test_cases[c].frame_count())
         s.test.push_back({c, subsample(all_frames(test_cases[c]), spec.max_test_frames_per_case)});

@@ -51,13 +51,13 @@ TrainRunResult run_training(const ExperimentConfig& cfg, const TrainRequest& req
   node["checkpoint_dir"] = req.out_dir;
   node["resume"] = req.resume;
   const DatasetCacheOptions cache{cfg.cache_dir, false, req.threads};
-  const std::string ds = spec.dataset.empty() ? cfg.datasets.begin()->first : spec.dataset;
+  const std::string ds = cfg.fitted_dataset(spec);
   const OpenDataset d = open_dataset(resolve_dataset(cfg, ds, cfg.datasets.at(ds), cache), cfg.eval);
   Split split;
   if (spec.cross_dataset()) {
     const std::string ts = spec.test_dataset.empty() ? ds : spec.test_dataset;
     const OpenDataset t = open_dataset(resolve_dataset(cfg, ts, cfg.datasets.at(ts), cache), cfg.eval);
-    split = make_cross_split(spec, d.cases, t.cases, cfg.seed);
+    split = make_cross_split(spec, d.cases, t.cases, cfg.seed, ts == ds);
   } else {
     const data::ObservationOptions o;
     split = make_split(spec, d.cases, cfg.seed, o.pressure_window_samples * o.pressure_period_s);

@@ -165,6 +165,21 @@ TEST(Bench, TheExperimentFilesNotesAreInTheReport) {
             std::string::npos);
 }
 
+// A cross-dataset protocol on one dataset must hold locations out, or it would test what it fitted.
+TEST(Bench, OneDatasetCrossProtocolMustHoldLocationsOut) {
+  testing::TempDir tmp;
+  ExperimentConfig cfg = small_experiment(tmp.str());
+  ProtocolSpec traj;
+  traj.type = "trajectory";
+  traj.test_dataset = "small";
+  cfg.protocols = {traj};
+  std::string all;
+  for (const auto& p : cfg.validate()) all += p.to_string() + "\n";
+  EXPECT_NE(all.find("protocols[0].test_locations"), std::string::npos) << all;
+  cfg.protocols[0].test_locations = "held_out";
+  EXPECT_TRUE(cfg.validate().empty());
+}
+
 TEST(Bench, BadEstimatorOptionsFailBeforeAnyWork) {
   testing::TempDir tmp;
   ExperimentConfig cfg = small_experiment(tmp.str());

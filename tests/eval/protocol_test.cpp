@@ -110,5 +110,32 @@ TEST(Protocol, CrossDatasetHeldOutTestsTheCasesUnseenLocationsHoldsOut) {
   EXPECT_FALSE(paper.validate().empty()) << "held_out is for the cross-dataset protocols";
 }
 
+// Moving leaders trained on other moving leaders: a trajectory protocol whose two datasets are
+// one tests the held-out locations and fits on every other case, never on a tested one.
+TEST(Protocol, OneDatasetFitsOnTheLocationsItDoesNotTest) {
+  const data::DatasetReader reader(testing::small_dataset_dir());
+  const auto cases = open_all(reader);
+  ProtocolSpec unseen;
+  unseen.type = "unseen_locations";
+  const Split u = make_split(unseen, cases, 1, 32.0);
+  ProtocolSpec traj;
+  traj.type = "trajectory";
+  traj.dataset = traj.test_dataset = "moving";
+  traj.test_locations = "held_out";
+  EXPECT_TRUE(traj.validate().empty());
+  const Split s = make_cross_split(traj, cases, cases, 1, true);
+  ASSERT_EQ(s.test.size(), u.test.size());
+  ASSERT_EQ(s.train.size(), u.train.size());
+  for (std::size_t i = 0; i < s.test.size(); ++i) EXPECT_EQ(s.test[i].case_index, u.test[i].case_index);
+  std::set<std::size_t> tested;
+  for (const auto& t : s.test) tested.insert(t.case_index);
+  for (const auto& t : s.train) {
+    EXPECT_EQ(tested.count(t.case_index), 0u) << "case " << t.case_index << " is fitted on and tested";
+    EXPECT_EQ(t.frames.size(), cases[t.case_index].frame_count());
+  }
+  traj.test_locations = "all";
+  EXPECT_THROW(make_cross_split(traj, cases, cases, 1, true), ConfigError);
+}
+
 }  // namespace
 }  // namespace trifuse::eval

@@ -34,8 +34,10 @@ struct DatasetSpec {
 /// How a protocol splits a dataset into training and test observations.
 struct ProtocolSpec {
   /// paper | unseen_locations | field (the paper's split on river data) | offgrid | pool_to_river |
-  /// trajectory (fit on all of `dataset`, test on all of `test_dataset`) | faults (the paper's
-  /// split; the test frames come from `test_dataset`, the same cases with faults injected)
+  /// trajectory (fit on `dataset`, test on `test_dataset`) | faults (the paper's split; the test
+  /// frames come from `test_dataset`, the same cases with faults injected). A cross-dataset
+  /// protocol whose two datasets are one (offgrid, pool_to_river, trajectory) tests the held-out
+  /// locations and fits on the others: moving leaders trained on other moving leaders.
   std::string type = "paper";
   std::string name;             ///< name in the results; default paper, paper_blocked, or the type
   std::string dataset;          ///< key of `datasets` fitted on; may be empty when there is only one
@@ -46,9 +48,10 @@ struct ProtocolSpec {
   int holdout_period = 3;        ///< unseen_locations: test locations have (ix + iy) % period == phase
   int holdout_phase = 0;
   int max_test_frames_per_case = 0;  ///< 0: every test frame; else an even subsample (quick runs)
-  /// offgrid, pool_to_river: which cases of the test dataset are tested: `all`, or `held_out`,
-  /// the locations unseen_locations holds out (holdout_period, holdout_phase), so a network
-  /// trained on offgrid data is scored on the very cases unseen_locations scores.
+  /// offgrid, pool_to_river, trajectory: which cases of the test dataset are tested: `all`, or
+  /// `held_out`, the locations unseen_locations holds out (holdout_period, holdout_phase), so a
+  /// network trained on offgrid data is scored on the very cases unseen_locations scores.
+  /// Required when `dataset` and `test_dataset` are one: the other locations are then fitted on.
   std::string test_locations = "all";
 
   /// The name results carry.
@@ -68,7 +71,9 @@ struct ProtocolSpec {
     v("holdout_period", holdout_period, "unseen_locations: every period-th location on a diagonal pattern is held out");
     v("holdout_phase", holdout_phase, "unseen_locations: which diagonal (0 .. period-1)");
     v("max_test_frames_per_case", max_test_frames_per_case, "0 = all; else an even subsample of each case's test frames");
-    v("test_locations", test_locations, "offgrid, pool_to_river: all | held_out (the locations unseen_locations holds out)");
+    v("test_locations", test_locations,
+      "offgrid, pool_to_river, trajectory: all | held_out (the locations unseen_locations holds out; "
+      "required when dataset and test_dataset are one, whose other locations are then fitted on)");
   }
 };
 
@@ -147,6 +152,8 @@ struct ExperimentConfig {
   static ExperimentConfig load(const std::string& path, const std::vector<std::string>& overrides = {});
   /// Resolves a path of the config relative to the experiment file's directory.
   std::string resolve_path(const std::string& p) const;
+  /// The key of the dataset `protocol` fits on: its `dataset`, or the only one when it names none.
+  std::string fitted_dataset(const ProtocolSpec& protocol) const;
 
   std::vector<Problem> validate() const;
   template <class V>

@@ -35,11 +35,12 @@ Split make_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& 
                  double pressure_window_s);
 
 /// Cross-dataset protocols: training frames from `train_cases` (all of them, or for `faults` the
-/// paper split's training side), test frames from `test_cases` (all, or for `faults` the same
-/// split's test side of the case with the same id). Throws ConfigError when a `faults` test case
-/// has no clean twin.
+/// paper split's training side), test frames from `test_cases` (all, the held-out locations, or
+/// for `faults` the same split's test side of the case with the same id). `one_dataset`: the two
+/// are one dataset, and training takes only the cases that are not tested (test_locations must
+/// be held_out). Throws ConfigError when a `faults` test case has no clean twin, or a side is empty.
 Split make_cross_split(const ProtocolSpec& spec, const std::vector<data::CaseReader>& train_cases,
-                       const std::vector<data::CaseReader>& test_cases, std::uint64_t seed);
+                       const std::vector<data::CaseReader>& test_cases, std::uint64_t seed, bool one_dataset = false);
 
 /// The grid location of every case: indices (ix, iy) into the sorted distinct x and y of the
 /// cases' truths (rounded to the centimetre). Locations with the same (ix, iy) share a side.
