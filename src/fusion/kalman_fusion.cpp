@@ -38,6 +38,15 @@ std::vector<Problem> KalmanFusionOptions::validate() const {
                 std::to_string(error_correlation.frames_per_sequence) + ")");
   p.require(std::isfinite(error_correlation.time_s) && error_correlation.time_s > 0, "error_correlation.time_s",
             "must be > 0 (got " + format_number(error_correlation.time_s) + ")");
+  const auto& cc = coverage_calibration;
+  p.require(std::isfinite(cc.scale) && cc.scale > 0, "coverage_calibration.scale",
+            "must be > 0 (got " + format_number(cc.scale) + ")");
+  p.require(cc.frames_per_sequence >= 0, "coverage_calibration.frames_per_sequence",
+            "must be >= 0 (0: all; got " + std::to_string(cc.frames_per_sequence) + ")");
+  p.require(std::isfinite(cc.min_scale) && cc.min_scale > 0, "coverage_calibration.min_scale",
+            "must be > 0 (got " + format_number(cc.min_scale) + ")");
+  p.require(std::isfinite(cc.max_scale) && cc.max_scale >= cc.min_scale, "coverage_calibration.max_scale",
+            "must be finite and >= min_scale (got " + format_number(cc.max_scale) + ")");
   return p.take();
 }
 
@@ -58,16 +67,65 @@ KalmanFusion::KalmanFusion(const KalmanFusion& other, std::unique_ptr<Members> m
 
 Estimator& KalmanFusion::member() { return members()[0]; }
 
+namespace {
+// The frames a calibration pass needs of each sequence: 0 (all) when either wants all.
+std::size_t frames_needed(const KalmanFusionOptions& o) {
+  const auto ec = static_cast<std::size_t>(o.error_correlation.frames_per_sequence);
+  const auto cc = static_cast<std::size_t>(o.coverage_calibration.frames_per_sequence);
+  const bool rho = o.error_correlation.calibrate, cov = o.coverage_calibration.calibrate;
+  if ((rho && ec == 0) || (cov && cc == 0)) return 0;
+  return std::max(rho ? ec : 0, cov ? cc : 0);
+}
+
+// The chi-square 95 % point, 2 dof: an honest ellipse holds 95 % of the errors within it.
+constexpr double kChi2_95 = 5.991;
+constexpr std::size_t kMinCalibrationEstimates = 20;
+}  // namespace
+
 void KalmanFusion::fit(const LabelledSource& train) {
   MemberFusion::fit(train);
-  if (!options_.error_correlation.calibrate) return;
   auto& ec = options_.error_correlation;
-  ec.fraction = persistent_error_fraction(member(), train, static_cast<std::size_t>(ec.frames_per_sequence));
+  auto& cc = options_.coverage_calibration;
+  if (!ec.calibrate && !cc.calibrate) return;
+  const std::vector<RecordedSequence> record = record_sequences(member(), train, frames_needed(options_));
   const std::string& label = thread_work_label();  // "protocol/estimator: " inside the bench
-  spdlog::info("{}the member's persistent error fraction, measured on the training sequences: {:.3f}",
-               label.empty() ? name() + ": " : label, ec.fraction);
+  const std::string who = label.empty() ? name() + ": " : label;
+  if (ec.calibrate) {
+    ec.fraction = persistent_error_fraction(record, static_cast<std::size_t>(ec.frames_per_sequence));
+    spdlog::info("{}the member's persistent error fraction, measured on the training sequences: {:.3f}", who, ec.fraction);
+  }
   filter_ = ConstantVelocityFilter(filter_options(options_));
+  if (cc.calibrate) {
+    cc.scale = measure_coverage_scale(record);
+    spdlog::info("{}the covariance scale that covers 95 % of the training sequences' estimates: {:.3g}", who, cc.scale);
+  }
   reset();
+}
+
+double KalmanFusion::measure_coverage_scale(const std::vector<RecordedSequence>& sequences) {
+  auto& cc = options_.coverage_calibration;
+  cc.scale = 1.0;  // the filter's own covariance while it is measured
+  std::vector<double> d2;
+  for (const auto& seq : sequences) {
+    reset();
+    const std::size_t n = cc.frames_per_sequence > 0 ? std::min(seq.size(), static_cast<std::size_t>(cc.frames_per_sequence))
+                                                     : seq.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Estimate e = track(seq[k].t_s, seq[k].available, seq[k].estimate);
+      if (!e.valid) continue;
+      const Eigen::Vector2d r = e.position_world_m - seq[k].truth_m;
+      d2.push_back(r.dot(e.covariance_m2.ldlt().solve(r)));
+    }
+  }
+  reset();
+  if (d2.size() < kMinCalibrationEstimates) {
+    spdlog::warn("{}: {} filtered training estimates are too few to calibrate the covariance; its scale stays 1", name(),
+                 d2.size());
+    return 1.0;
+  }
+  const auto at = d2.begin() + static_cast<std::ptrdiff_t>(std::ceil(0.95 * static_cast<double>(d2.size())) - 1);
+  std::nth_element(d2.begin(), at, d2.end());
+  return std::clamp(*at / kChi2_95, cc.min_scale, cc.max_scale);
 }
 
 void KalmanFusion::reset() {
@@ -93,20 +151,20 @@ double KalmanFusion::timeout_after(Modalities m) const {
 }
 
 // Feeds one valid member estimate to the filter; false when it was gated out.
-bool KalmanFusion::accept(const Observation& obs, const Estimate& m) {
+bool KalmanFusion::accept(double t_s, Modalities available, const Estimate& m) {
   if (!filter_.initialized()) {
-    filter_.initialize(obs.t_s, m.position_world_m, m.covariance_m2);
+    filter_.initialize(t_s, m.position_world_m, m.covariance_m2);
   } else if (!filter_.update(m.position_world_m, m.covariance_m2)) {
     if (++rejections_ < options_.max_rejections) return false;
-    filter_.initialize(obs.t_s, m.position_world_m, m.covariance_m2);  // the track was lost: restart
+    filter_.initialize(t_s, m.position_world_m, m.covariance_m2);  // the track was lost: restart
   }
   rejections_ = 0;
   // The modalities that fed this update: what the observation carried of what the member reads.
   Modalities fed;
   const Modalities uses = fit_modalities();
   for (Modality x : {Modality::kCamera, Modality::kAcoustic, Modality::kPressure})
-    if (obs.available().contains(x) && (uses.empty() || uses.contains(x))) fed |= x;
-  valid_until_s_ = obs.t_s + timeout_after(fed);
+    if (available.contains(x) && (uses.empty() || uses.contains(x))) fed |= x;
+  valid_until_s_ = t_s + timeout_after(fed);
   // Direction: a forward filter step, the member's probabilities as the likelihood.
   for (std::size_t k = 0; k < 3; ++k) direction_[k] *= std::max(1e-9, m.direction_prob[k]);
   const double sum = direction_[0] + direction_[1] + direction_[2];
@@ -118,7 +176,7 @@ Estimate KalmanFusion::output(const Estimate& m) const {
   Estimate e;
   e.valid = true;
   e.position_world_m = filter_.position_m();
-  e.covariance_m2 = filter_.position_covariance_m2();
+  e.covariance_m2 = options_.coverage_calibration.scale * filter_.position_covariance_m2();
   e.direction_prob = direction_;
   e.d = expected_d(direction_);
   e.heading_rad = m.valid ? m.heading_rad : std::nullopt;
@@ -133,27 +191,31 @@ Estimate KalmanFusion::fuse(const Observation& obs) {
   }
   started_ = true;
   last_t_s_ = obs.t_s;
+  const Estimate m = members().estimate(0, obs);
+  Estimate e = track(obs.t_s, obs.available(), m);
+  if (e.valid) e.timings.stages_ms.emplace_back(member().name(), m.timings.total_ms);
+  return e;
+}
+
+Estimate KalmanFusion::track(double t_s, Modalities available, const Estimate& m) {
   // Direction prediction: the action may change between steps.
   const double stay = options_.direction_stay, move = (1.0 - stay) / 2.0;
   const auto d = direction_;
   for (std::size_t k = 0; k < 3; ++k) direction_[k] = stay * d[k] + move * (d[(k + 1) % 3] + d[(k + 2) % 3]);
 
-  const Estimate m = members().estimate(0, obs);
-  filter_.predict(obs.t_s);
+  filter_.predict(t_s);
   const bool usable = m.valid && is_finite_spd(m.covariance_m2) && m.position_world_m.allFinite();
-  if (usable) accept(obs, m);
+  if (usable) accept(t_s, available, m);
   if (!filter_.initialized())
     return Estimate::invalid("no valid measurement yet (" + member().name() + ": " + m.invalid_reason + ")",
                              m.internal_error() ? InvalidReason::kInternalError : InvalidReason::kNotReady);
-  if (obs.t_s > valid_until_s_ + 1e-9) {
-    return Estimate::invalid("timeout: no accepted update for " + format_number(obs.t_s - (valid_until_s_)) +
+  if (t_s > valid_until_s_ + 1e-9) {
+    return Estimate::invalid("timeout: no accepted update for " + format_number(t_s - (valid_until_s_)) +
                              " s past the modality timeout (" + member().name() + ": " +
                              (m.valid ? std::string("gated out") : m.invalid_reason) + ")",
                              m.internal_error() ? InvalidReason::kInternalError : InvalidReason::kNotReady);
   }
-  Estimate e = output(m);
-  e.timings.stages_ms.emplace_back(member().name(), m.timings.total_ms);
-  return e;
+  return output(m);
 }
 
 void register_kalman_fusion(EstimatorRegistry& registry) {

@@ -205,14 +205,18 @@ TEST(KalmanFusion, OptionsListEveryProblem) {
   o.error_correlation.fraction = 0.95;
   o.error_correlation.time_s = 0;
   o.error_correlation.frames_per_sequence = 1;  // no within-sequence spread
+  o.coverage_calibration.scale = 0;
+  o.coverage_calibration.max_scale = 0.5;  // below min_scale
   const auto p = o.validate();
-  ASSERT_EQ(p.size(), 9u);  // member missing, accel, stay, timeout, window, max_scale, fraction, frames, time
+  ASSERT_EQ(p.size(), 11u);  // member missing, accel, stay, timeout, window, max_scale, fraction, frames, time, scale x2
   EXPECT_EQ(p[0].key, "member");
   EXPECT_EQ(p[4].key, "adaptive_noise.window");
   EXPECT_EQ(p[5].key, "adaptive_noise.max_scale");
   EXPECT_EQ(p[6].key, "error_correlation.fraction");
   EXPECT_EQ(p[7].key, "error_correlation.frames_per_sequence");
   EXPECT_EQ(p[8].key, "error_correlation.time_s");
+  EXPECT_EQ(p[9].key, "coverage_calibration.scale");
+  EXPECT_EQ(p[10].key, "coverage_calibration.max_scale");
 }
 
 // Sequences of a static target whose member is honest about its total error, but 70 % of that
@@ -325,6 +329,83 @@ TEST(PersistentErrorFraction, OnTheFirstFramesOfEachSequenceEstimatesOnlyThoseAn
   PersistentlyWrong e(0.6);
   EXPECT_NEAR(persistent_error_fraction(e, Sequences(200, 20), 5), 0.6, 0.08);
   EXPECT_EQ(e.calls, 200 * 5);
+}
+
+// Sequences of a static target seen by the scripted member "m", which says (1, 2) at every
+// frame and claims 1 cm; the truth is off by a bias of SD `sd_m` drawn once per sequence.
+class BiasedSequences : public LabelledSource {
+ public:
+  BiasedSequences(int sequences, int frames, double sd_m, std::uint64_t seed) : frames_(frames) {
+    Noise n{seed};
+    for (int s = 0; s < sequences; ++s) truths_.push_back({1.0 + sd_m * n.normal(), 2.0 + sd_m * n.normal()});
+  }
+  std::size_t size() const override { return truths_.size() * static_cast<std::size_t>(frames_); }
+  void for_each(const Visitor& visit) const override {
+    for (std::size_t s = 0; s < truths_.size(); ++s)
+      for (int k = 0; k < frames_; ++k) {
+        Observation o = obs_at(0.25 * k);
+        o.source = "case" + std::to_string(s);
+        GroundTruth g;
+        g.x_m = truths_[s].x();
+        g.y_m = truths_[s].y();
+        visit(o, g);
+      }
+  }
+
+ private:
+  int frames_;
+  std::vector<Eigen::Vector2d> truths_;
+};
+
+// The share of `kf`'s estimates over `test`'s sequences whose 95 % ellipse holds the truth.
+double coverage_over(Estimator& kf, const LabelledSource& test) {
+  int covered = 0, counted = 0;
+  std::string current;
+  test.for_each([&](const Observation& o, const GroundTruth& g) {
+    if (o.source != current) kf.reset(), current = o.source;
+    const Estimate e = kf.estimate(o);
+    if (!e.valid) return;
+    const Eigen::Vector2d r = e.position_world_m - Eigen::Vector2d(g.x_m, g.y_m);
+    ++counted;
+    covered += r.dot(e.covariance_m2.inverse() * r) <= 5.991 ? 1 : 0;
+  });
+  return counted ? static_cast<double>(covered) / counted : 0.0;
+}
+
+void script_the_steady_member() {
+  auto& s = script()["m"];
+  s.clear();
+  for (int k = 0; k < 12; ++k) s[testing::key(0.25 * k)] = valid_at(1.0, 2.0, 0.01);
+}
+
+// The member claims 1 cm and is off by 3 cm: fit() measures on the training sequences the scale
+// that makes the filter's ellipses honest, and fresh sequences are then covered about 95 %.
+TEST(KalmanFusion, CalibratesItsCoverageOnTheTrainingSequences) {
+  script_the_steady_member();
+  const BiasedSequences train(300, 12, 0.03, 7), test(300, 12, 0.03, 99);
+  auto fixed = make_kalman("coverage_calibration: {calibrate: false}\n");
+  fixed->fit(train);
+  const double before = coverage_over(*fixed, test);
+  auto kf = make_kalman();
+  kf->fit(train);
+  const double after = coverage_over(*kf, test);
+  const auto* k = dynamic_cast<const KalmanFusion*>(kf.get());
+  ASSERT_NE(k, nullptr);
+  EXPECT_LT(before, 0.6);
+  EXPECT_GE(after, 0.9) << "scale " << k->coverage_scale() << ", uncalibrated " << before;
+  EXPECT_LE(after, 0.99) << "scale " << k->coverage_scale();
+  EXPECT_GT(k->coverage_scale(), 3.0);
+  EXPECT_EQ(dynamic_cast<const KalmanFusion*>(fixed.get())->coverage_scale(), 1.0);
+}
+
+TEST(KalmanFusion, TheCalibratedScaleStaysWithinItsBoundsAndFewEstimatesKeepOne) {
+  script_the_steady_member();
+  auto capped = make_kalman("coverage_calibration: {max_scale: 2.0}\n");
+  capped->fit(BiasedSequences(300, 12, 0.03, 7));
+  EXPECT_DOUBLE_EQ(dynamic_cast<const KalmanFusion*>(capped.get())->coverage_scale(), 2.0);
+  auto few = make_kalman();
+  few->fit(BiasedSequences(1, 12, 0.03, 7));  // 12 estimates: too few to measure a 95 % point
+  EXPECT_DOUBLE_EQ(dynamic_cast<const KalmanFusion*>(few.get())->coverage_scale(), 1.0);
 }
 
 }  // namespace

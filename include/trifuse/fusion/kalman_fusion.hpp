@@ -25,6 +25,8 @@
 
 namespace trifuse::fusion {
 
+struct RecordedFrame;  // a member's estimate of one training frame (src/fusion/persistent_error.hpp)
+
 /// Per-modality timeouts [s]: how long after its last accepted update a modality keeps the
 /// filter valid by prediction alone.
 struct ModalityTimeouts {
@@ -74,6 +76,25 @@ struct KalmanFusionOptions {
       v("frames_per_sequence", frames_per_sequence, "first frames of each training sequence it is measured on (0: all)");
     }
   } error_correlation;
+  /// A scale of the filter's own position covariance, so that 95 % of its estimates on the
+  /// training sequences hold the truth inside their 95 % ellipse: fit() replays the filter over
+  /// the member's estimates there. It covers what the filter's model leaves out (a member's
+  /// errors that are neither white nor the bias above, jumps between its members' modes).
+  struct CoverageCalibration {
+    double scale = 1.0;      ///< multiplies the covariance of every estimate
+    bool calibrate = true;   ///< fit() measures `scale` on the training sequences (replacing it)
+    int frames_per_sequence = 0;  ///< the first frames of each training sequence it replays (0: all)
+    double min_scale = 1.0;       ///< the measured scale is clamped to [min_scale, max_scale]
+    double max_scale = 1000.0;
+    template <class V>
+    void fields(V& v) {
+      v("scale", scale, "multiplies the filter's position covariance in every estimate");
+      v("calibrate", calibrate, "fit() sets `scale` so that 95 % of the training sequences' estimates are covered");
+      v("frames_per_sequence", frames_per_sequence, "first frames of each training sequence replayed (0: all)");
+      v("min_scale", min_scale, "smallest scale fit() may set");
+      v("max_scale", max_scale, "largest scale fit() may set");
+    }
+  } coverage_calibration;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -87,6 +108,7 @@ struct KalmanFusionOptions {
     v("timeouts", timeouts, "per-modality predict-only time limits [s]");
     v("adaptive_noise", adaptive_noise, "online scale of the member's covariance from the innovations");
     v("error_correlation", error_correlation, "the member's error that persists over a sequence, carried as a bias");
+    v("coverage_calibration", coverage_calibration, "a scale of the filter's covariance, measured on the training sequences");
   }
 };
 
@@ -95,20 +117,27 @@ class KalmanFusion : public MemberFusion {
   KalmanFusion(const EstimatorSpec& spec, KalmanFusionOptions options);
   void reset() override;
   std::unique_ptr<Estimator> clone() const override;
-  /// Fits the member, then (error_correlation.calibrate) runs it over each training sequence and
-  /// sets the bias fraction to the share of its normalized error common to a sequence.
+  /// Fits the member, then runs it once over each training sequence: error_correlation.calibrate
+  /// sets the bias fraction to the share of its normalized error common to a sequence, and then
+  /// coverage_calibration.calibrate replays the filter over those estimates and sets its scale.
   void fit(const LabelledSource& train) override;
   /// The bias fraction in use (calibrated by fit(), or as configured).
   double error_correlation_fraction() const { return options_.error_correlation.fraction; }
+  /// The covariance scale in use (calibrated by fit(), or as configured).
+  double coverage_scale() const { return options_.coverage_calibration.scale; }
 
  protected:
   Estimate fuse(const Observation& obs) override;
 
  private:
   KalmanFusion(const KalmanFusion& other, std::unique_ptr<Members> member);
-  bool accept(const Observation& obs, const Estimate& m);
+  /// One step of the filter at t_s with the member's estimate `m` of an observation carrying `available`.
+  Estimate track(double t_s, Modalities available, const Estimate& m);
+  bool accept(double t_s, Modalities available, const Estimate& m);
   double timeout_after(Modalities m) const;
   Estimate output(const Estimate& m) const;
+  /// The scale that puts 95 % of the filter's estimates over `sequences` inside their ellipse.
+  double measure_coverage_scale(const std::vector<std::vector<RecordedFrame>>& sequences);
 
   Estimator& member();
   KalmanFusionOptions options_;
