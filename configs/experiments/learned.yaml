@@ -5,9 +5,10 @@
 # training. `trifuse bench configs/experiments/learned.yaml --print-config` shows every key.
 #
 # The recipe: AdamW with a one-cycle schedule (the paper's SGD/step recipe is TrainOptions'
-# default, used by paper_recipe.yaml); 112 px; the position's loss weighted 4x against the
-# direction's; frames held out for validation and calibration. ablation.yaml keeps the weights
-# at 1, with which its 36 networks were trained.
+# default, used by paper_recipe.yaml); 112 px; 9 epochs of batch 32; the position's loss
+# weighted 4x against the direction's; frames held out for validation and calibration.
+# ablation.yaml keeps the weights at 1 and 8 epochs of batch 64, with which its 36 networks were
+# trained; quick.yaml (the main job) keeps 8 epochs of batch 64, for its time.
 name: learned
 seed: 1
 datasets:
@@ -24,8 +25,8 @@ estimators:
     model: ../models/trimodal.yaml
     fit_cache_dir: out/cache/fits
     train: &cpu_recipe
-      epochs: 8
-      batch_size: 64
+      epochs: 9
+      batch_size: 32          # 9 epochs of batch 32: p_y 0.0313 where 8 of 64 gave 0.0343 (docs/estimators.md)
       optimizer: adamw
       learning_rate: 0.002
       weight_decay: 0.01
