@@ -293,7 +293,7 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
     const OpenDataset& t = spec.test_dataset.empty() ? d : ensure_open(spec.test_dataset);
     const data::ObservationOptions obs_options;
     Split split = spec.cross_dataset()
-                      ? make_cross_split(spec, d.cases, t.cases, cfg.seed, ds == spec.test_dataset)
+                      ? make_cross_split(spec, d.cases, t.cases, cfg.seed, cfg.fits_on_its_test_dataset(spec))
                       : make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
     spdlog::info("protocol {}: {} training observations on {}, {} test observations on {}", spec.result_name(),
                  split.train_count(), ds, split.test_count(), spec.test_dataset.empty() ? ds : spec.test_dataset);

@@ -63,6 +63,10 @@ std::string ExperimentConfig::fitted_dataset(const ProtocolSpec& protocol) const
   return datasets.begin()->first;
 }
 
+bool ExperimentConfig::fits_on_its_test_dataset(const ProtocolSpec& protocol) const {
+  return protocol.cross_dataset() && fitted_dataset(protocol) == protocol.test_dataset;
+}
+
 std::vector<Problem> ExperimentConfig::validate() const {
   Problems p;
   p.require(!name.empty(), "name", "must not be empty");
@@ -82,7 +86,7 @@ std::vector<Problem> ExperimentConfig::validate() const {
       p.require(datasets.count(pr.dataset) != 0, key + ".dataset", "unknown dataset '" + pr.dataset + "'");
     p.require(pr.test_dataset.empty() || datasets.count(pr.test_dataset) != 0, key + ".test_dataset",
               "unknown dataset '" + pr.test_dataset + "'");
-    if (pr.cross_dataset() && fitted_dataset(pr) == pr.test_dataset)
+    if (fits_on_its_test_dataset(pr))
       p.require(pr.type != "faults" && pr.test_locations == "held_out", key + ".test_locations",
                 "dataset and test_dataset are both '" + pr.test_dataset +
                     "': set test_locations: held_out, so that the held-out locations are tested and the others fitted "

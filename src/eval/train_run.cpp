@@ -57,7 +57,7 @@ TrainRunResult run_training(const ExperimentConfig& cfg, const TrainRequest& req
   if (spec.cross_dataset()) {
     const std::string ts = spec.test_dataset.empty() ? ds : spec.test_dataset;
     const OpenDataset t = open_dataset(resolve_dataset(cfg, ts, cfg.datasets.at(ts), cache), cfg.eval);
-    split = make_cross_split(spec, d.cases, t.cases, cfg.seed, ts == ds);
+    split = make_cross_split(spec, d.cases, t.cases, cfg.seed, cfg.fits_on_its_test_dataset(spec));
   } else {
     const data::ObservationOptions o;
     split = make_split(spec, d.cases, cfg.seed, o.pressure_window_samples * o.pressure_period_s);

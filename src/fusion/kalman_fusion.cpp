@@ -96,6 +96,7 @@ void KalmanFusion::fit(const LabelledSource& train) {
   }
   filter_ = ConstantVelocityFilter(filter_options(options_));
   if (cc.calibrate) {
+    cc.scale = 1.0;  // the filter's own covariance while it is measured
     cc.scale = measure_coverage_scale(record);
     spdlog::info("{}the covariance scale that covers 95 % of the training sequences' estimates: {:.3g}", who, cc.scale);
   }
@@ -103,8 +104,7 @@ void KalmanFusion::fit(const LabelledSource& train) {
 }
 
 double KalmanFusion::measure_coverage_scale(const std::vector<RecordedSequence>& sequences) {
-  auto& cc = options_.coverage_calibration;
-  cc.scale = 1.0;  // the filter's own covariance while it is measured
+  const auto& cc = options_.coverage_calibration;
   std::vector<double> d2;
   for (const auto& seq : sequences) {
     reset();

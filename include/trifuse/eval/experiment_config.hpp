@@ -154,6 +154,9 @@ struct ExperimentConfig {
   std::string resolve_path(const std::string& p) const;
   /// The key of the dataset `protocol` fits on: its `dataset`, or the only one when it names none.
   std::string fitted_dataset(const ProtocolSpec& protocol) const;
+  /// True for a cross-dataset protocol that fits and tests on one dataset (its held-out
+  /// locations tested, the others fitted on).
+  bool fits_on_its_test_dataset(const ProtocolSpec& protocol) const;
 
   std::vector<Problem> validate() const;
   template <class V>

@@ -136,7 +136,8 @@ class KalmanFusion : public MemberFusion {
   bool accept(double t_s, Modalities available, const Estimate& m);
   double timeout_after(Modalities m) const;
   Estimate output(const Estimate& m) const;
-  /// The scale that puts 95 % of the filter's estimates over `sequences` inside their ellipse.
+  /// The scale that puts 95 % of the filter's estimates over `sequences` inside their ellipse,
+  /// measured with the current scale applied (fit() sets it to 1 first).
   double measure_coverage_scale(const std::vector<std::vector<RecordedFrame>>& sequences);
 
   Estimator& member();
