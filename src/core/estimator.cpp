@@ -35,9 +35,11 @@ Estimate Estimator::estimate(const Observation& obs) {
       e = estimate_impl(obs);
       if (e.valid) {
         e.reason = InvalidReason::kNone;
+        if (e.modalities.empty()) e.modalities = (need | fit_modalities()) & have;
       } else {
         if (e.reason == InvalidReason::kNone) e.reason = InvalidReason::kNotDetected;
         if (e.invalid_reason.empty()) e.invalid_reason = "estimator gave no reason";
+        e.modalities = Modalities();
       }
     } catch (const std::exception& ex) {
       e = internal_error(*this, obs, ex.what());

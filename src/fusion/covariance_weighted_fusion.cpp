@@ -81,6 +81,7 @@ Estimate CovarianceWeightedFusion::fuse(const Observation& obs) {
   }
   if (items.empty()) return Estimate::invalid("no member is valid (" + invalid_reasons(all) + ")", combined_reason(all));
   const auto keep = gate_members(items, options_.gate_chi2);
+  Estimate out;
   std::vector<WeightedPosition> kept;
   std::vector<std::array<double, 3>> dirs;
   const Estimate* sharpest = nullptr;
@@ -88,10 +89,10 @@ Estimate CovarianceWeightedFusion::fuse(const Observation& obs) {
     kept.push_back(items[k]);
     const Estimate& e = all[item_member[k]].second;
     dirs.push_back(e.direction_prob);
+    out.modalities |= e.modalities;
     if (!sharpest || e.covariance_m2.determinant() < sharpest->covariance_m2.determinant()) sharpest = &e;
   }
   const WeightedPosition fused = combine_information(kept);
-  Estimate out;
   out.valid = true;
   out.position_world_m = fused.position_m;
   out.covariance_m2 = fused.covariance_m2;

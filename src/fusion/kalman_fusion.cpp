@@ -134,6 +134,7 @@ void KalmanFusion::reset() {
   started_ = false;
   valid_until_s_ = -1.0;
   rejections_ = 0;
+  fed_ = Modalities();
   direction_ = {1.0 / 3, 1.0 / 3, 1.0 / 3};
 }
 
@@ -159,12 +160,12 @@ bool KalmanFusion::accept(double t_s, Modalities available, const Estimate& m) {
     filter_.initialize(t_s, m.position_world_m, m.covariance_m2);  // the track was lost: restart
   }
   rejections_ = 0;
-  // The modalities that fed this update: what the observation carried of what the member reads.
-  Modalities fed;
+  // The modalities that fed this update: those the member's estimate came from (what the
+  // observation carried of what the member reads, for a member that does not say).
   const Modalities uses = fit_modalities();
-  for (Modality x : {Modality::kCamera, Modality::kAcoustic, Modality::kPressure})
-    if (available.contains(x) && (uses.empty() || uses.contains(x))) fed |= x;
-  valid_until_s_ = t_s + timeout_after(fed);
+  const Modalities read = uses.empty() ? available : available & uses;
+  fed_ = m.modalities.empty() ? read : m.modalities & available;
+  valid_until_s_ = t_s + timeout_after(fed_);
   // Direction: a forward filter step, the member's probabilities as the likelihood.
   for (std::size_t k = 0; k < 3; ++k) direction_[k] *= std::max(1e-9, m.direction_prob[k]);
   const double sum = direction_[0] + direction_[1] + direction_[2];
@@ -180,6 +181,7 @@ Estimate KalmanFusion::output(const Estimate& m) const {
   e.direction_prob = direction_;
   e.d = expected_d(direction_);
   e.heading_rad = m.valid ? m.heading_rad : std::nullopt;
+  e.modalities = fed_;
   return e;
 }
 

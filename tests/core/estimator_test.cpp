@@ -187,6 +187,19 @@ TEST(Modalities, SetOperations) {
   EXPECT_FALSE(m.contains_all(Modalities::all()));
   EXPECT_EQ(m.to_string(), "camera+pressure");
   EXPECT_EQ(Modalities().to_string(), "none");
+  EXPECT_EQ(m & (Modality::kPressure | Modality::kAcoustic), Modalities(Modality::kPressure));
+  EXPECT_TRUE((m & Modality::kAcoustic).empty());
+}
+
+TEST(Estimator, AValidEstimateNamesTheModalitiesItCameFromAndAnInvalidOneNone) {
+  const SensorRig rig = SensorRig::paper_default();
+  RangeCentroid est("rc", {}, rig);
+  Observation obs = with_ranges({NAN, 1.0, 1.0, NAN});
+  obs.pressure = PressureWindow{};  // carried, but the estimator does not read it
+  const Estimate e = est.estimate(obs);
+  ASSERT_TRUE(e.valid);
+  EXPECT_EQ(e.modalities, Modalities(Modality::kAcoustic)) << e.modalities.to_string();
+  EXPECT_TRUE(est.estimate(with_ranges({NAN, NAN, NAN, NAN})).modalities.empty());
 }
 
 TEST(Direction, PaperCodesAndThresholds) {

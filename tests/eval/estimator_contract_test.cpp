@@ -50,6 +50,7 @@ class EstimatorContract : public ::testing::TestWithParam<std::string> {
     EXPECT_GT(C(0, 0), 0.0);
     EXPECT_GT(C.determinant(), 0.0);
     EXPECT_TRUE(e.position_world_m.allFinite());
+    EXPECT_FALSE(e.modalities.empty()) << GetParam() << " on " << what << ": a valid estimate names its modalities";
     EXPECT_NEAR(e.direction_prob[0] + e.direction_prob[1] + e.direction_prob[2], 1.0, 1e-9);
     EXPECT_GE(e.d, 0.0);
     EXPECT_LE(e.d, 1.0);
@@ -187,6 +188,7 @@ TEST_P(EstimatorContract, FittedOnRealDataEveryValidEstimateIsHonestAndCloneAgre
     const Observation obs = c.observation(3);
     const Estimate a = e->estimate(obs);
     expect_honest(a, id);
+    if (a.valid) EXPECT_TRUE(obs.available().contains_all(a.modalities)) << id << ": " << a.modalities.to_string();
     valid += a.valid ? 1 : 0;
     if (copy) {
       const Estimate b = copy->estimate(obs);

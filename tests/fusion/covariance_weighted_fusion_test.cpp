@@ -56,5 +56,26 @@ TEST(CovarianceWeighted, FusesMembersAndTheirDirections) {
   EXPECT_FALSE(e->estimate(o).valid);
 }
 
+TEST(CovarianceWeighted, NamesTheModalitiesOfTheMembersItKept) {
+  static EstimatorRegistry reg = testing::make_registry();
+  script()["cam"] = {{1000, valid_at(1.0, 2.0, 0.01)}, {2000, valid_at(1.0, 2.0, 0.01)}};
+  script()["sonar"] = {{1000, valid_at(1.0, 2.01, 0.01)}, {2000, valid_at(1.5, 2.0, 0.01)}};
+  auto e = reg.create(config::load_string("type: covariance_weighted\nmembers: [{type: scripted, name: cam, needs: camera}, "
+                                          "{type: scripted, name: sonar, needs: acoustic}]\n", "t.yaml"),
+                      SensorRig::paper_default(), "t.yaml");
+  Observation o;
+  o.stereo = StereoImages{};
+  o.ranges = RangeReadings{};
+  o.pressure = PressureWindow{};
+  o.t_s = 1.0;
+  const Estimate both = e->estimate(o);
+  ASSERT_TRUE(both.valid) << both.invalid_reason;
+  EXPECT_EQ(both.modalities, Modality::kCamera | Modality::kAcoustic) << both.modalities.to_string();
+  o.t_s = 2.0;  // 50 cm apart at 1 cm: the sonar is gated out, and its modality with it
+  const Estimate one = e->estimate(o);
+  ASSERT_TRUE(one.valid) << one.invalid_reason;
+  EXPECT_EQ(one.modalities, Modalities(Modality::kCamera)) << one.modalities.to_string();
+}
+
 }  // namespace
 }  // namespace trifuse::fusion

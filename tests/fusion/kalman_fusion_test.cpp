@@ -183,6 +183,30 @@ TEST(KalmanFusion, TheTimeoutIsThatOfTheModalitiesThatFedTheLastUpdate) {
   EXPECT_FALSE(kf->estimate(obs_at(1.5)).valid);
 }
 
+// Over a fusion of an acoustic and a pressure member, only the acoustic one seeing the target:
+// the update came from the rangers alone, so it times out after 1 s, not the pressure's 3 s.
+TEST(KalmanFusion, TheTimeoutIsThatOfTheModalitiesTheMembersEstimateCameFrom) {
+  static EstimatorRegistry reg = testing::make_registry();
+  script()["sonar"] = {{testing::key(0.0), valid_at(1.0, 2.0, 0.02)}, {testing::key(5.0), valid_at(1.0, 2.0, 0.02)}};
+  script()["wake"] = {{testing::key(5.0), valid_at(1.0, 2.01, 0.02)}};
+  auto kf = reg.create(config::load_string("type: kalman\nmember: {type: covariance_weighted, members: "
+                                           "[{type: scripted, name: sonar, needs: acoustic}, {type: scripted, name: wake, needs: pressure}]}\n"
+                                           "timeouts: {camera_s: 0.5, acoustic_s: 1.0, pressure_s: 3.0}\n", "k.yaml"),
+                       SensorRig::paper_default(), "k.yaml");
+  kf->reset();
+  const Estimate first = kf->estimate(obs_at(0.0, true, true));
+  ASSERT_TRUE(first.valid) << first.invalid_reason;
+  EXPECT_EQ(first.modalities, Modalities(Modality::kAcoustic)) << first.modalities.to_string();
+  EXPECT_TRUE(kf->estimate(obs_at(1.0, true, true)).valid);
+  EXPECT_FALSE(kf->estimate(obs_at(1.5, true, true)).valid);
+  // Both members at t = 5: the pressure member fed the update, so it lasts 3 s.
+  const Estimate both = kf->estimate(obs_at(5.0, true, true));
+  ASSERT_TRUE(both.valid) << both.invalid_reason;
+  EXPECT_EQ(both.modalities, Modality::kAcoustic | Modality::kPressure) << both.modalities.to_string();
+  EXPECT_TRUE(kf->estimate(obs_at(7.5, true, true)).valid);
+  EXPECT_FALSE(kf->estimate(obs_at(8.5, true, true)).valid);
+}
+
 TEST(KalmanFusion, TimeGoingBackwardsRestartsTheFilter) {
   auto& s = script()["m"];
   s.clear();

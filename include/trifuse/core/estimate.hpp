@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "trifuse/core/direction.hpp"
+#include "trifuse/core/modality.hpp"
 
 namespace trifuse {
 
@@ -62,6 +63,11 @@ struct Estimate {
   std::array<double, 3> direction_prob = {1.0 / 3, 1.0 / 3, 1.0 / 3};  ///< P(L), P(S), P(R)
   double d = 0.5;                             ///< the paper's scalar direction, 0 (L) .. 1 (R)
   std::optional<double> heading_rad;  ///< leader heading, from +y toward -x (counter-clockwise), when known
+  /// The modalities this estimate was computed from: a fusion strategy names those of the
+  /// members it kept, and Estimator::estimate() fills in, for an estimator that leaves it empty,
+  /// what it reads of what the observation carried. Empty when invalid. A temporal filter times
+  /// each modality out from its last contribution.
+  Modalities modalities;
   EstimateTimings timings;
 
   /// An invalid estimate with its reason in words and as a code (by default: not detected).

@@ -27,6 +27,8 @@ class Modalities {
   constexpr Modalities(Modality m) : bits_(static_cast<std::uint8_t>(m)) {}  // NOLINT: implicit by design
   constexpr Modalities operator|(Modalities o) const { return Modalities(bits_ | o.bits_); }
   constexpr Modalities& operator|=(Modalities o) { bits_ |= o.bits_; return *this; }
+  /// The modalities in both sets.
+  constexpr Modalities operator&(Modalities o) const { return Modalities(static_cast<std::uint8_t>(bits_ & o.bits_)); }
   constexpr bool contains(Modality m) const { return (bits_ & static_cast<std::uint8_t>(m)) != 0; }
   /// True when every modality of `o` is also in this set.
   constexpr bool contains_all(Modalities o) const { return (bits_ & o.bits_) == o.bits_; }

@@ -1,7 +1,8 @@
 // KalmanFusion: a constant-velocity filter over time on top of any member estimator or fusion
 // strategy. The harness resets it at the start of every sequence. While the member is invalid
 // (data missing) the filter only predicts; each modality has a timeout, and once every modality
-// that fed the last accepted update is older than its timeout the estimate turns invalid.
+// that fed the last accepted update (those its estimate came from, Estimate::modalities) is
+// older than its timeout the estimate turns invalid.
 // Directions are smoothed by a forward (hidden Markov) filter with a stay probability. The
 // member's covariance can be rescaled online from the innovations (`adaptive_noise`), so an
 // overconfident member does not make the filter overconfident too. The part of the member's
@@ -147,6 +148,7 @@ class KalmanFusion : public MemberFusion {
   bool started_ = false;
   double valid_until_s_ = -1.0;  ///< time the last accepted update's modalities time out
   int rejections_ = 0;
+  Modalities fed_;  ///< the modalities of the last accepted update
   std::array<double, 3> direction_ = {1.0 / 3, 1.0 / 3, 1.0 / 3};
 };
 
