@@ -7,10 +7,10 @@
 #   frame most of these leaders have turned beyond the +-45 deg the estimators know, 57 % of the
 #   frames face the follower, and every member is biased there (docs/benchmark.md, "Trajectory").
 # The kalman pipeline filters the covariance-weighted fusion over time, learning a scale of its
-# member's covariance from the innovations (adaptive_noise), carrying the member's persistent
-# error as a bias (error_correlation), and scaling its own covariance so that 95 % of the
-# training sequences' estimates are covered (coverage_calibration); the last two are measured in
-# fit() on the training sequences.
+# member's covariance from the innovations (adaptive_noise) and scaling its own covariance so that
+# 95 % of the training sequences' estimates are covered (coverage_calibration, measured in fit()).
+# `fused_kalman_bias` also carries the member's persistent error as a bias (error_correlation,
+# measured in fit() on the training sequences).
 name: trajectory
 seed: 1
 datasets:
@@ -29,6 +29,13 @@ estimators:
   - type: kalman
     name: fused_kalman
     adaptive_noise: {window: 20}
+    member:
+      type: covariance_weighted
+      members: [{type: stereo_triangulation}, {type: acoustic_trilateration}, {type: wake_fit}]
+  - type: kalman
+    name: fused_kalman_bias
+    adaptive_noise: {window: 20}
+    error_correlation: {calibrate: true}
     member:
       type: covariance_weighted
       members: [{type: stereo_triangulation}, {type: acoustic_trilateration}, {type: wake_fit}]

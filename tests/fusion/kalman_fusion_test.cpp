@@ -432,5 +432,18 @@ TEST(KalmanFusion, TheCalibratedScaleStaysWithinItsBoundsAndFewEstimatesKeepOne)
   EXPECT_DOUBLE_EQ(dynamic_cast<const KalmanFusion*>(few.get())->coverage_scale(), 1.0);
 }
 
+// The member's error is the same at every frame of a sequence: a filter asked to measure the
+// persistent share finds all of it (clamped to 0.9); by default the fraction stays 0.
+TEST(KalmanFusion, MeasuresThePersistentErrorFractionOnlyWhenAskedTo) {
+  script_the_steady_member();
+  const BiasedSequences train(100, 12, 0.03, 7);
+  auto asked = make_kalman("error_correlation: {calibrate: true}\n");
+  asked->fit(train);
+  EXPECT_NEAR(dynamic_cast<const KalmanFusion*>(asked.get())->error_correlation_fraction(), 0.9, 1e-9);
+  auto plain = make_kalman();
+  plain->fit(train);
+  EXPECT_EQ(dynamic_cast<const KalmanFusion*>(plain.get())->error_correlation_fraction(), 0.0);
+}
+
 }  // namespace
 }  // namespace trifuse::fusion

@@ -6,9 +6,9 @@
 // Directions are smoothed by a forward (hidden Markov) filter with a stay probability. The
 // member's covariance can be rescaled online from the innovations (`adaptive_noise`), so an
 // overconfident member does not make the filter overconfident too. The part of the member's
-// error that repeats from frame to frame (`error_correlation`, measured on the training split by
-// default) is carried as a bias, so averaging frames does not make the filter overconfident
-// either.
+// error that repeats from frame to frame can be carried as a bias (`error_correlation`, given or
+// measured on the training split). By default fit() measures one scale of the filter's own
+// covariance that covers 95 % of the training sequences' estimates (`coverage_calibration`).
 #pragma once
 
 #include <array>
@@ -63,11 +63,13 @@ struct KalmanFusionOptions {
     }
   } adaptive_noise;
   /// The share of the member's error that persists over a sequence (ConstantVelocityFilter's
-  /// bias): fitted from the training split's sequences, or given.
+  /// bias): given, or fitted from the training split's sequences. Off by default: with the
+  /// coverage calibration below, the white filter was both closer and as honest on static and
+  /// on moving leaders (docs/estimators.md, "kalman").
   struct ErrorCorrelation {
     double fraction = 0.0;   ///< share rho of the member's covariance that is a slow bias, [0, 0.9]
     double time_s = 60.0;    ///< its correlation time
-    bool calibrate = true;   ///< fit() measures `fraction` on the training sequences (replacing it)
+    bool calibrate = false;  ///< fit() measures `fraction` on the training sequences (replacing it)
     int frames_per_sequence = 10;  ///< the first frames of each training sequence it measures on (0: all)
     template <class V>
     void fields(V& v) {
