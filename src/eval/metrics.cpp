@@ -6,11 +6,11 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "trifuse/core/coverage.hpp"
+
 namespace trifuse::eval {
 
 namespace {
-
-constexpr double kChi2Df2P95 = 5.991;
 
 ErrorStats stats(const std::vector<double>& e) {
   ErrorStats s;
@@ -100,7 +100,7 @@ ResultRow compute_result(const std::string& estimator, const std::string& protoc
     ed.push_back(p->estimate.d - p->truth.d());
     pos2 += err.squaredNorm();
     const double m2 = mahalanobis2(p->estimate, p->truth);
-    if (m2 <= kChi2Df2P95) ++covered;
+    if (inside_95_ellipse(m2)) ++covered;
     if (range_only && p->crlb_m) {
       crlb2.push_back(*p->crlb_m * *p->crlb_m);
       crlb_pos2 += err.squaredNorm();

@@ -9,6 +9,7 @@
 #include "members.hpp"
 #include "persistent_error.hpp"
 #include "trifuse/core/config.hpp"
+#include "trifuse/core/coverage.hpp"
 #include "trifuse/core/thread_budget.hpp"
 
 namespace trifuse::fusion {
@@ -77,8 +78,6 @@ std::size_t frames_needed(const KalmanFusionOptions& o) {
   return std::max(rho ? ec : 0, cov ? cc : 0);
 }
 
-// The chi-square 95 % point, 2 dof: an honest ellipse holds 95 % of the errors within it.
-constexpr double kChi2_95 = 5.991;
 constexpr std::size_t kMinCalibrationEstimates = 20;
 }  // namespace
 
@@ -123,9 +122,7 @@ double KalmanFusion::measure_coverage_scale(const std::vector<RecordedSequence>&
                  d2.size());
     return 1.0;
   }
-  const auto at = d2.begin() + static_cast<std::ptrdiff_t>(std::ceil(0.95 * static_cast<double>(d2.size())) - 1);
-  std::nth_element(d2.begin(), at, d2.end());
-  return std::clamp(*at / kChi2_95, cc.min_scale, cc.max_scale);
+  return std::clamp(scale_to_cover(std::move(d2)), cc.min_scale, cc.max_scale);
 }
 
 void KalmanFusion::reset() {

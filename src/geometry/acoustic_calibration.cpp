@@ -5,6 +5,8 @@
 #include <map>
 #include <tuple>
 
+#include "trifuse/core/coverage.hpp"
+
 namespace trifuse::geometry {
 
 namespace {
@@ -181,9 +183,7 @@ AcousticCalibration calibrate_echoes(const AcousticEchoModel& model, const Label
 
 double coverage_scale(std::vector<double> d2) {
   if (d2.size() < 20) return 1.0;
-  const auto k = static_cast<std::size_t>(0.95 * static_cast<double>(d2.size() - 1));
-  std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(k), d2.end());
-  return std::clamp(d2[k] / 5.991, 0.2, 50.0);
+  return std::clamp(scale_to_cover(std::move(d2)), 0.2, 50.0);
 }
 
 }  // namespace trifuse::geometry

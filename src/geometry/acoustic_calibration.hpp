@@ -13,8 +13,8 @@ namespace trifuse::geometry {
 AcousticCalibration calibrate_echoes(const AcousticEchoModel& model, const LabelledSource& train,
                                      const AcousticCalibration& start);
 
-/// The factor that brings the 95 % quantile of the squared Mahalanobis errors `d2` to the chi2_2
-/// quantile 5.991 (clamped to [0.2, 50]); 1 when there are fewer than 20 values.
+/// The factor that puts 95 % of the squared Mahalanobis errors `d2` inside the 95 % ellipse
+/// (scale_to_cover, clamped to [0.2, 50]); 1 when there are fewer than 20 values.
 double coverage_scale(std::vector<double> d2);
 
 }  // namespace trifuse::geometry

@@ -6,10 +6,11 @@
 
 #include <Eigen/Dense>
 
+#include "trifuse/core/coverage.hpp"
+
 namespace trifuse::geometry {
 namespace {
 
-constexpr double kChi2Two95 = 5.991;
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::array<double, 3> kHeadingRad = {kPi / 4, 0.0, -kPi / 4};  // L, S, R
 constexpr int kMinSamplesPerAction = 8;
@@ -292,9 +293,7 @@ StereoCalibration calibrate_stereo(const std::vector<CalibrationSample>& samples
                                               c.truncated_sigma_m, 1.0, x.spread);
     d2.push_back(x.r.dot(S.ldlt().solve(x.r)));
   }
-  const std::size_t q = std::min(d2.size() - 1, static_cast<std::size_t>(std::ceil(o.coverage * d2.size())));
-  std::nth_element(d2.begin(), d2.begin() + q, d2.end());
-  c.scale = std::max(1e-3, d2[q] / kChi2Two95);
+  c.scale = std::max(1e-3, scale_to_cover(std::move(d2), o.coverage));
   c.fitted = true;
   return c;
 }

@@ -10,6 +10,7 @@
 #include <ceres/ceres.h>
 
 #include "wake_fit_state.hpp"
+#include "trifuse/core/coverage.hpp"
 #include "wake_solver.hpp"
 #include "trifuse/geometry/wake_fit.hpp"
 
@@ -173,9 +174,7 @@ double calibrate_covariance_scale(const std::vector<Detected>& det, double tempe
     if (std::isfinite(v)) m2.push_back(v);
   }
   if (m2.size() < 10) return fallback;
-  const auto q = m2.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(m2.size() - 1));
-  std::nth_element(m2.begin(), q, m2.end());
-  return std::clamp(*q / 5.991, 1e-3, 1e4);
+  return std::clamp(scale_to_cover(std::move(m2)), 1e-3, 1e4);
 }
 
 // Where the training leaders of each action were when their wake was detected.
