@@ -1,8 +1,7 @@
-# The longer CPU recipe (issue 7): the tri-modal network alone, 40 epochs of AdamW with a
-# one-cycle schedule at 112 px with light augmentation and the position's loss weighted 4x
+# The longer CPU recipe (issue 7): the tri-modal network alone, 40 epochs of batch 32 of AdamW
+# with a one-cycle schedule at 112 px with light augmentation and the position's loss weighted 4x
 # against the direction's, under the paper's random split and unseen
-# locations. About 40 minutes of training per protocol alone on this 2-core machine, 56 beside
-# other work (trifuse train
+# locations. About 42 minutes of training per protocol on this 2-core machine (trifuse train
 # shows the epochs: `trifuse train configs/experiments/learned_long.yaml --protocol paper --out
 # out/train/long`); the trained checkpoints are cached in out/cache/fits.
 name: learned_long
@@ -22,7 +21,7 @@ estimators:
     fit_cache_dir: out/cache/fits
     train:
       epochs: 40
-      batch_size: 64
+      batch_size: 32          # p_x 0.0196 where batch 64 gave 0.0209, p_y 0.0209 both (docs/estimators.md)
       optimizer: adamw
       learning_rate: 0.002
       weight_decay: 0.01
