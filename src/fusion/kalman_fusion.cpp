@@ -157,11 +157,9 @@ bool KalmanFusion::accept(double t_s, Modalities available, const Estimate& m) {
     filter_.initialize(t_s, m.position_world_m, m.covariance_m2);  // the track was lost: restart
   }
   rejections_ = 0;
-  // The modalities that fed this update: those the member's estimate came from (what the
-  // observation carried of what the member reads, for a member that does not say).
-  const Modalities uses = fit_modalities();
-  const Modalities read = uses.empty() ? available : available & uses;
-  fed_ = m.modalities.empty() ? read : m.modalities & available;
+  // The modalities that fed this update: those the member's estimate came from (filled by
+  // Estimator::estimate); all the observation carried for a member that reads none it declares.
+  fed_ = m.modalities.empty() ? available : m.modalities;
   valid_until_s_ = t_s + timeout_after(fed_);
   // Direction: a forward filter step, the member's probabilities as the likelihood.
   for (std::size_t k = 0; k < 3; ++k) direction_[k] *= std::max(1e-9, m.direction_prob[k]);
