@@ -17,8 +17,7 @@ void add_dataset_command(CLI::App& app, int& exit_code);
 void add_info_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_train_command(CLI::App& app, int& exit_code);
-/// estimate: its layer comes in a later issue.
-void add_pending_commands(CLI::App& app, int& exit_code);
+void add_estimate_command(CLI::App& app, int& exit_code);
 
 /// Adds `--set KEY=VALUE` (repeatable) to a subcommand.
 void add_set_option(CLI::App& cmd, std::vector<std::string>& overrides);

@@ -251,6 +251,27 @@ void add_results(BenchResult& r, const std::vector<Prediction>& preds, const Fle
   }
 }
 
+// Keeps only the test cases named in `ids`; records which of them the split tests.
+void keep_cases(Split& split, const OpenDataset& test, const std::vector<std::string>& ids, std::set<std::string>& tested) {
+  std::vector<CaseFrames> kept;
+  for (auto& cf : split.test) {
+    const std::string id = test.cases[cf.case_index].id();
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) continue;
+    tested.insert(id);
+    kept.push_back(std::move(cf));
+  }
+  split.test = std::move(kept);
+}
+
+void check_cases_tested(const ExperimentConfig& cfg, const std::vector<std::string>& ids,
+                        const std::set<std::string>& tested) {
+  std::vector<std::string> problems;
+  for (const auto& id : ids)
+    if (!tested.count(id))
+      problems.push_back(cfg.source + ": case " + id + " is in no test split of the protocol(s) run");
+  if (!problems.empty()) throw ConfigError(problems);
+}
+
 }  // namespace
 
 BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, const BenchProgress& progress) {
@@ -287,6 +308,7 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
   // Every protocol's split first, then the fits (side by side where parallel_fits allows),
   // then the tests, one protocol after another with every thread.
   std::vector<PlannedProtocol> plan;
+  std::set<std::string> tested_cases;  // of options.only_cases
   for (const auto& spec : cfg.protocols) {
     const std::string ds = cfg.fitted_dataset(spec);
     const OpenDataset& d = ensure_open(ds);
@@ -295,10 +317,12 @@ BenchResult run_bench(const ExperimentConfig& cfg, const BenchOptions& options, 
     Split split = spec.cross_dataset()
                       ? make_cross_split(spec, d.cases, t.cases, cfg.seed, cfg.fits_on_its_test_dataset(spec))
                       : make_split(spec, d.cases, cfg.seed, obs_options.pressure_window_samples * obs_options.pressure_period_s);
+    if (!options.only_cases.empty()) keep_cases(split, t, options.only_cases, tested_cases);
     spdlog::info("protocol {}: {} training observations on {}, {} test observations on {}", spec.result_name(),
                  split.train_count(), ds, split.test_count(), spec.test_dataset.empty() ? ds : spec.test_dataset);
     plan.push_back({&spec, &d, &t, std::move(split)});
   }
+  check_cases_tested(cfg, options.only_cases, tested_cases);
   std::vector<Fleet> fleets = build_fleets(cfg, plan, result.threads, progress, result.fits);
   for (std::size_t k = 0; k < plan.size(); ++k) {
     const PlannedProtocol& q = plan[k];

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "trifuse/core/config.hpp"
+#include "trifuse/core/error.hpp"
 #include "trifuse/eval/condition.hpp"
 
 namespace trifuse::eval {
@@ -129,6 +130,35 @@ ExperimentConfig ExperimentConfig::load(const std::string& path, const std::vect
 std::string estimator_name(const YAML::Node& node) {
   if (node["name"] && node["name"].IsScalar()) return node["name"].as<std::string>();
   return node["type"] && node["type"].IsScalar() ? node["type"].as<std::string>() : "";
+}
+
+std::size_t find_estimator(const ExperimentConfig& cfg, const std::string& name) {
+  std::string names;
+  for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
+    const std::string n = estimator_name(cfg.estimators[i]);
+    if (name.empty() || n == name) return i;
+    names += (names.empty() ? "" : ", ") + n;
+  }
+  throw ConfigError({cfg.source + ": no estimator" + (name.empty() ? "" : " named " + name) +
+                     " (there are: " + (names.empty() ? "none" : names) + ")"});
+}
+
+const ProtocolSpec& find_protocol(const ExperimentConfig& cfg, const std::string& name) {
+  std::string names;
+  for (const auto& p : cfg.protocols) {
+    if (name.empty() || p.result_name() == name) return p;
+    names += (names.empty() ? "" : ", ") + p.result_name();
+  }
+  throw ConfigError({cfg.source + ": no protocol " + name + " (there are: " + (names.empty() ? "none" : names) + ")"});
+}
+
+ExperimentConfig narrowed(const ExperimentConfig& cfg, std::size_t estimator, const ProtocolSpec& protocol) {
+  YAML::Node one(YAML::NodeType::Sequence);
+  one.push_back(YAML::Clone(cfg.estimators[estimator]));
+  ExperimentConfig out = cfg;
+  out.estimators.reset(one);  // rebinds: assigning would write through to cfg's shared node
+  out.protocols = {protocol};
+  return out;
 }
 
 std::string ExperimentConfig::resolve_path(const std::string& p) const {

@@ -66,4 +66,31 @@ std::string predictions_csv(const std::vector<Prediction>& rows) {
   return out;
 }
 
+std::string estimates_table(const std::vector<Prediction>& rows) {
+  std::string out;
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%-16s %5s %7s %6s %6s %2s | %5s %6s %6s %7s %6s %6s %5s %5s %5s %8s  %s\n", "case",
+                "frame", "t_s", "x_m", "y_m", "d", "valid", "x_m", "y_m", "error_m", "sd_x_m", "sd_y_m", "P(L)", "P(S)",
+                "P(R)", "ms", "from / why not");
+  out += buf;
+  for (const Prediction& p : rows) {
+    const Estimate& e = p.estimate;
+    std::snprintf(buf, sizeof buf, "%-16s %5zu %7.2f %6.3f %6.3f %2s | ", p.case_id.c_str(), p.frame, p.t_s, p.truth.x_m,
+                  p.truth.y_m, to_code(p.truth.direction));
+    out += buf;
+    if (e.valid) {
+      const Eigen::Vector2d err = e.position_world_m - Eigen::Vector2d(p.truth.x_m, p.truth.y_m);
+      std::snprintf(buf, sizeof buf, "%5s %6.3f %6.3f %7.3f %6.3f %6.3f %5.2f %5.2f %5.2f %8.3f  %s\n", "yes",
+                    e.position_world_m.x(), e.position_world_m.y(), err.norm(), std::sqrt(e.covariance_m2(0, 0)),
+                    std::sqrt(e.covariance_m2(1, 1)), e.direction_prob[0], e.direction_prob[1], e.direction_prob[2],
+                    e.timings.total_ms, e.modalities.to_string().c_str());
+    } else {
+      std::snprintf(buf, sizeof buf, "%5s %6s %6s %7s %6s %6s %5s %5s %5s %8.3f  %s\n", "no", "", "", "", "", "", "", "",
+                    "", e.timings.total_ms, invalid_reason_field(e).c_str());
+    }
+    out += buf;
+  }
+  return out;
+}
+
 }  // namespace trifuse::eval

@@ -14,30 +14,22 @@ namespace trifuse::eval {
 
 namespace {
 
-std::size_t find_estimator(const ExperimentConfig& cfg, const std::string& wanted) {
-  std::string names;
-  for (std::size_t i = 0; i < cfg.estimators.size(); ++i) {
+// The learned_net named `wanted`, or the first one.
+std::size_t find_learned(const ExperimentConfig& cfg, const std::string& wanted) {
+  auto learned = [&](std::size_t i) {
     const YAML::Node& n = cfg.estimators[i];
-    const bool learned = n["type"] && n["type"].as<std::string>() == "learned_net";
-    if (learned) names += (names.empty() ? "" : ", ") + estimator_name(n);
-    if (wanted.empty() ? learned : estimator_name(n) == wanted) {
-      if (!learned)
-        throw ConfigError({cfg.source + ": estimators[" + std::to_string(i) + "] (" + wanted +
-                           ") is not a learned_net; trifuse train trains networks"});
-      return i;
-    }
+    return n["type"] && n["type"].as<std::string>() == "learned_net";
+  };
+  if (!wanted.empty()) {
+    const std::size_t i = find_estimator(cfg, wanted);
+    if (!learned(i))
+      throw ConfigError({cfg.source + ": estimators[" + std::to_string(i) + "] (" + wanted +
+                         ") is not a learned_net; trifuse train trains networks"});
+    return i;
   }
-  throw ConfigError({cfg.source + ": no learned_net estimator" + (wanted.empty() ? "" : " named " + wanted) +
-                     " (learned ones: " + (names.empty() ? "none" : names) + ")"});
-}
-
-const ProtocolSpec& find_protocol(const ExperimentConfig& cfg, const std::string& wanted) {
-  std::string names;
-  for (const auto& p : cfg.protocols) {
-    if (wanted.empty() || p.result_name() == wanted) return p;
-    names += (names.empty() ? "" : ", ") + p.result_name();
-  }
-  throw ConfigError({cfg.source + ": no protocol " + wanted + " (there are: " + names + ")"});
+  for (std::size_t i = 0; i < cfg.estimators.size(); ++i)
+    if (learned(i)) return i;
+  throw ConfigError({cfg.source + ": no learned_net estimator (learned ones: none)"});
 }
 
 }  // namespace
@@ -45,7 +37,7 @@ const ProtocolSpec& find_protocol(const ExperimentConfig& cfg, const std::string
 TrainRunResult run_training(const ExperimentConfig& cfg, const TrainRequest& req, const BenchProgress& progress,
                             const std::function<void(Estimator&)>& prepare) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t index = find_estimator(cfg, req.estimator);
+  const std::size_t index = find_learned(cfg, req.estimator);
   const ProtocolSpec& spec = find_protocol(cfg, req.protocol);
   YAML::Node node = YAML::Clone(cfg.estimators[index]);
   node["checkpoint_dir"] = req.out_dir;

@@ -1,6 +1,7 @@
 // `trifuse bench` as a user runs it: exit codes, messages naming file and key, the output files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "eval_fixtures.hpp"
@@ -52,6 +53,37 @@ TEST(BenchCli, RunsAnExperimentAndWritesItsFiles) {
   EXPECT_NE(r.out.find("acoustic_trilateration"), std::string::npos) << r.out;
   for (const char* f : {"metrics.json", "predictions.csv", "run.yaml"})
     EXPECT_TRUE(std::filesystem::exists(tmp.sub(std::string("out/") + f))) << f;
+}
+
+TEST(EstimateCli, PrintsEveryEstimateOfTheNamedCaseBesideTheTruth) {
+  testing::TempDir tmp;
+  testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
+                                             "}\nprotocols: [{type: paper}, {type: unseen_locations}]\n"
+                                             "estimators: [{type: stereo_triangulation}, {type: acoustic_trilateration}]\n");
+  const CliRun r = run_cli("estimate " + tmp.sub("e.yaml") + " -e acoustic_trilateration -p unseen_locations "
+                           "--case x080_y070_S --csv " + tmp.sub("est.csv") + " -j 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // unseen_locations tests every frame (4) of a held-out case.
+  std::size_t rows = 0;
+  for (auto at = r.out.find("\nx080_y070_S "); at != std::string::npos; at = r.out.find("\nx080_y070_S ", at + 1)) ++rows;
+  EXPECT_EQ(rows, 4u) << r.out;
+  EXPECT_NE(r.out.find("error_m"), std::string::npos) << "the table's header\n" << r.out;
+  EXPECT_NE(r.out.find("acoustic_trilateration on unseen_locations: 4 observation(s)"), std::string::npos) << r.out;
+  const std::string csv = testing::read_text(tmp.sub("est.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
+  EXPECT_EQ(csv.find("stereo_triangulation"), std::string::npos) << "only the named estimator runs";
+}
+
+TEST(EstimateCli, AnUnknownEstimatorOrCaseIsNamed) {
+  testing::TempDir tmp;
+  testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
+                                             "}\nprotocols: [{type: paper}]\nestimators: [{type: acoustic_trilateration}]\n");
+  CliRun r = run_cli("estimate " + tmp.sub("e.yaml") + " -e wake_fit");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("no estimator named wake_fit (there are: acoustic_trilateration)"), std::string::npos) << r.out;
+  r = run_cli("estimate " + tmp.sub("e.yaml") + " --case x100_y310_S");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("case x100_y310_S is in no test split"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -208,5 +208,52 @@ TEST(Bench, ConfigProblemsAreListedTogether) {
   }
 }
 
+TEST(Bench, NarrowingToOneEstimatorAndProtocolLeavesTheExperimentAsItWas) {
+  testing::TempDir tmp;
+  const ExperimentConfig cfg = small_experiment(tmp.str());
+  const std::size_t i = find_estimator(cfg, "centroid_short");
+  EXPECT_EQ(i, 1u);
+  const ExperimentConfig one = narrowed(cfg, i, find_protocol(cfg, "unseen_locations"));
+  ASSERT_EQ(one.estimators.size(), 1u);
+  EXPECT_EQ(estimator_name(one.estimators[0]), "centroid_short");
+  ASSERT_EQ(one.protocols.size(), 1u);
+  EXPECT_EQ(one.protocols[0].type, "unseen_locations");
+  // The original keeps both estimators (yaml-cpp nodes are references: assignment writes through).
+  ASSERT_EQ(cfg.estimators.size(), 2u);
+  EXPECT_EQ(estimator_name(cfg.estimators[0]), "centroid");
+  EXPECT_EQ(find_estimator(cfg, ""), 0u);
+  EXPECT_EQ(find_protocol(cfg, "").type, "paper");
+  try {
+    find_estimator(cfg, "centroyd");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("centroid, centroid_short"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(find_protocol(cfg, "paper_blocked"), ConfigError);
+}
+
+TEST(Bench, OnlyTheNamedCasesAreTestedAndAnUntestedOneIsAnError) {
+  testing::TempDir tmp;
+  const ExperimentConfig cfg = small_experiment(tmp.str());
+  const BenchResult full = run_bench(cfg);
+  ASSERT_FALSE(full.predictions.empty());
+  const std::string id = full.predictions.front().case_id;
+  BenchOptions o;
+  o.only_cases = {id};
+  const BenchResult r = run_bench(cfg, o);
+  ASSERT_FALSE(r.predictions.empty());
+  std::size_t expected = 0;
+  for (const auto& p : full.predictions) expected += p.case_id == id;
+  EXPECT_EQ(r.predictions.size(), expected);
+  for (const auto& p : r.predictions) EXPECT_EQ(p.case_id, id);
+  o.only_cases = {id, "x999_y999_S"};
+  try {
+    run_bench(cfg, o);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("x999_y999_S"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace trifuse::eval

@@ -31,5 +31,29 @@ TEST(Prediction, AValidRowHasNoReason) {
   EXPECT_EQ(last_field(prediction_csv_row(p)), "");
 }
 
+TEST(Prediction, TheEstimatesTableShowsTheErrorOrTheReason) {
+  Prediction valid;
+  valid.case_id = "x080_y070_R";
+  valid.frame = 3;
+  valid.truth.x_m = 0.8;
+  valid.truth.y_m = 0.7;
+  valid.truth.direction = Direction::kRight;
+  valid.estimate.valid = true;
+  valid.estimate.position_world_m = {0.83, 0.74};  // 0.05 m off
+  valid.estimate.covariance_m2 = Eigen::Matrix2d::Identity() * 0.0004;
+  valid.estimate.modalities = Modality::kAcoustic;
+  Prediction invalid = valid;
+  invalid.estimate = Estimate::invalid("no wake above the still-water noise");
+  const std::string t = estimates_table({valid, invalid});
+  ASSERT_EQ(std::count(t.begin(), t.end(), '\n'), 3) << t;
+  const std::string row1 = t.substr(t.find('\n') + 1, t.find('\n', t.find('\n') + 1) - t.find('\n') - 1);
+  EXPECT_NE(row1.find("x080_y070_R"), std::string::npos) << row1;
+  EXPECT_NE(row1.find(" R | "), std::string::npos) << row1;
+  EXPECT_NE(row1.find("0.050"), std::string::npos) << "the error" << row1;
+  EXPECT_NE(row1.find("0.020"), std::string::npos) << "the SD" << row1;
+  EXPECT_NE(row1.find(Modalities(Modality::kAcoustic).to_string()), std::string::npos) << row1;
+  EXPECT_NE(t.find("not_detected: no wake above the still-water noise"), std::string::npos) << t;
+}
+
 }  // namespace
 }  // namespace trifuse::eval

@@ -20,6 +20,9 @@ struct BenchOptions {
   int threads = 0;         ///< > 0 overrides the config's `threads`
   std::string cache_dir;   ///< non-empty overrides the config's `cache_dir`
   bool refresh = false;    ///< simulate cached datasets anew
+  /// Non-empty: test only these cases (ids) of each protocol's test split. A case that no
+  /// protocol tests is a ConfigError, raised before any fit (trifuse estimate --case).
+  std::vector<std::string> only_cases;
 };
 
 /// Reports a long stage: begin(label, total units), tick(n), end().

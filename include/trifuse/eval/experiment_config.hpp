@@ -176,4 +176,16 @@ struct ExperimentConfig {
   }
 };
 
+/// The index in `cfg.estimators` of the estimator named `name` (its `name`, else its `type`;
+/// "": the first). Throws ConfigError naming the experiment file and listing the names.
+std::size_t find_estimator(const ExperimentConfig& cfg, const std::string& name);
+
+/// The protocol whose result name is `name` ("": the first). Throws ConfigError naming the
+/// experiment file and listing the protocols.
+const ProtocolSpec& find_protocol(const ExperimentConfig& cfg, const std::string& name);
+
+/// A copy of `cfg` that runs estimator `estimator` (an index into `cfg.estimators`) under
+/// `protocol` only: `trifuse estimate` and `trifuse train` look at one fit of an experiment.
+ExperimentConfig narrowed(const ExperimentConfig& cfg, std::size_t estimator, const ProtocolSpec& protocol);
+
 }  // namespace trifuse::eval

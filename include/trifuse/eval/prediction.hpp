@@ -39,4 +39,9 @@ std::string prediction_csv_row(const Prediction& p);
 /// The whole file: header and rows.
 std::string predictions_csv(const std::vector<Prediction>& rows);
 
+/// The estimates as a fixed-width table for people (trifuse estimate): one line per row with
+/// the truth, the estimate and its error, SDs and direction probabilities, its latency, and the
+/// modalities it came from, or the reason it is invalid.
+std::string estimates_table(const std::vector<Prediction>& rows);
+
 }  // namespace trifuse::eval
