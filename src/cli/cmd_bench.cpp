@@ -50,13 +50,7 @@ int bench(const BenchArgs& a) {
   for (const auto& o : a.overrides) spdlog::info("  --set {}", o);
 
   std::unique_ptr<ProgressBar> bar;
-  eval::BenchProgress progress;
-  progress.begin = [&](const std::string& label, std::size_t total) { bar = std::make_unique<ProgressBar>(label, total); };
-  progress.tick = [&](std::size_t n) { if (bar) bar->tick(n); };
-  progress.end = [&]() {
-    if (bar) bar->finish();
-    bar.reset();
-  };
+  const eval::BenchProgress progress = stage_progress_bars(bar);
   eval::BenchOptions options;
   options.threads = a.threads;
   options.cache_dir = a.cache;

@@ -43,13 +43,7 @@ int estimate(const EstimateArgs& a) {
                cfg.protocols[0].result_name(), a.cases.empty() ? "" : fmt::format(", {} case(s)", a.cases.size()));
 
   std::unique_ptr<ProgressBar> bar;
-  eval::BenchProgress progress;
-  progress.begin = [&](const std::string& label, std::size_t total) { bar = std::make_unique<ProgressBar>(label, total); };
-  progress.tick = [&](std::size_t n) { if (bar) bar->tick(n); };
-  progress.end = [&]() {
-    if (bar) bar->finish();
-    bar.reset();
-  };
+  const eval::BenchProgress progress = stage_progress_bars(bar);
   eval::BenchOptions options;
   options.threads = a.threads;
   options.cache_dir = a.cache;

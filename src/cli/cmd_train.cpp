@@ -33,10 +33,7 @@ extern "C" void on_sigint(int) { learned::training_stop_flag().store(true); }
 int train(const TrainArgs& a) {
   const eval::ExperimentConfig cfg = eval::ExperimentConfig::load(a.config, a.overrides);
   std::unique_ptr<ProgressBar> bar;  // one at a time: preprocessing, then each epoch
-  eval::BenchProgress data;
-  data.begin = [&](const std::string& label, std::size_t total) { bar = std::make_unique<ProgressBar>(label, total); };
-  data.tick = [&](std::size_t n) { if (bar) bar->tick(n); };
-  data.end = [&]() { bar.reset(); };
+  const eval::BenchProgress data = stage_progress_bars(bar);
   learned::TrainProgress epochs;
   epochs.begin_epoch = [&](int epoch, int total, std::size_t samples) {
     bar.reset();

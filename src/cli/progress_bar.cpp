@@ -71,4 +71,19 @@ void ProgressBar::draw_locked(bool final) {
   std::fflush(stderr);
 }
 
+eval::BenchProgress stage_progress_bars(std::unique_ptr<ProgressBar>& bar) {
+  eval::BenchProgress progress;
+  progress.begin = [&bar](const std::string& label, std::size_t total) {
+    bar = std::make_unique<ProgressBar>(label, total);
+  };
+  progress.tick = [&bar](std::size_t n) {
+    if (bar) bar->tick(n);
+  };
+  progress.end = [&bar]() {
+    if (bar) bar->finish();
+    bar.reset();
+  };
+  return progress;
+}
+
 }  // namespace trifuse::cli

@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cstddef>
 #include <mutex>
+#include <memory>
 #include <string>
+
+#include "trifuse/eval/bench.hpp"
 
 namespace trifuse::cli {
 
@@ -38,5 +41,9 @@ class ProgressBar {
   Clock::time_point last_draw_;
   mutable std::mutex mutex_;
 };
+
+/// The harness's stage reports drawn as one ProgressBar at a time in `bar` (a stage's begin()
+/// replaces the bar, end() finishes it).
+eval::BenchProgress stage_progress_bars(std::unique_ptr<ProgressBar>& bar);
 
 }  // namespace trifuse::cli
