@@ -1,6 +1,7 @@
 #include "learned/augmentation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -48,13 +49,23 @@ void augment_rgb(float* rgb, int n, const AugmentOptions& o, std::mt19937_64& rn
     for (int ch = 0; ch < 3; ++ch) box_blur(rgb + static_cast<std::size_t>(ch) * n * n, n);
 }
 
-// Rebuilds sample `i`'s heatmap (and range features) from its jittered ranges.
-void jitter_ranges(BatchBuffers& b, std::size_t slot, std::size_t i, const SampleCache& cache,
-                   const SamplePreprocessor& pre, double sd_m, std::mt19937_64& rng) {
+// Rebuilds sample `i`'s heatmap (and range features) from its perturbed ranges: each reading
+// jittered, replaced by a spurious echo or dropped, as the options say.
+void perturb_ranges(BatchBuffers& b, std::size_t slot, std::size_t i, const SampleCache& cache,
+                    const SamplePreprocessor& pre, const AugmentOptions& o, std::mt19937_64& rng) {
   const std::vector<float> used = cache.ranges_used(i);
   Eigen::VectorXd r(static_cast<Eigen::Index>(used.size()));
-  std::normal_distribution<double> noise(0.0, sd_m);
-  for (std::size_t j = 0; j < used.size(); ++j) r[static_cast<Eigen::Index>(j)] = used[j] + noise(rng);  // NaN stays NaN
+  std::normal_distribution<double> noise(0.0, o.range_jitter_m > 0 ? o.range_jitter_m : 1.0);
+  std::bernoulli_distribution outlier(o.range_outlier_probability), dropout(o.range_dropout_probability);
+  const auto& oafm = pre.config().oafm;
+  std::uniform_real_distribution<double> spurious(oafm.lower_m, oafm.upper_m);
+  for (std::size_t j = 0; j < used.size(); ++j) {
+    double v = used[j];  // NaN stays NaN under jitter
+    if (o.range_jitter_m > 0) v += noise(rng);
+    if (o.range_outlier_probability > 0 && outlier(rng)) v = spurious(rng);
+    if (o.range_dropout_probability > 0 && dropout(rng)) v = std::nan("");
+    r[static_cast<Eigen::Index>(j)] = v;
+  }
   PreprocessedSample s;
   pre.preprocess_ranges(r, s);
   const SampleLayout& l = cache.layout();
@@ -75,8 +86,7 @@ void augment_batch(BatchBuffers& b, const SampleCache& cache, const SamplePrepro
   for (std::size_t slot = 0; slot < b.size; ++slot) {
     std::mt19937_64 rng(splitmix64(seed ^ splitmix64(b.indices[slot] + 1)));
     if (l.rgb_bytes) augment_rgb(b.image.data() + slot * cache.image_floats(), l.size_px, o, rng);
-    if (o.range_jitter_m > 0 && (l.heatmap_bytes || l.range_values))
-      jitter_ranges(b, slot, b.indices[slot], cache, pre, o.range_jitter_m, rng);
+    if (o.ranges() && (l.heatmap_bytes || l.range_values)) perturb_ranges(b, slot, b.indices[slot], cache, pre, o, rng);
     if (o.pressure_noise_pa > 0 && l.pressure_values) {
       std::normal_distribution<double> noise(0.0, o.pressure_noise_pa / scale_pa);
       float* p = b.pressure.data() + slot * l.pressure_values;

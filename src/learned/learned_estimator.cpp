@@ -83,6 +83,10 @@ std::string result_options_yaml(const LearnedEstimatorOptions& o) {
                         "model"}) n.remove(k);
   n["train"].remove("threads");
   n["train"].remove("loader_workers");
+  // Keys added after networks were cached enter the key only when set, so that the networks
+  // trained before them keep theirs.
+  for (const char* k : {"range_outlier_probability", "range_dropout_probability"})
+    if (n["train"]["augment"][k].as<double>() == 0.0) n["train"]["augment"].remove(k);
   return config::dump(n);
 }
 

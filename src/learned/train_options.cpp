@@ -16,6 +16,8 @@ void validate_augment(const AugmentOptions& a, Problems& p) {
   in01(a.blur_probability, "blur_probability");
   in01(a.turbidity, "turbidity");
   p.require(std::isfinite(a.range_jitter_m) && a.range_jitter_m >= 0, "augment.range_jitter_m", "must be >= 0");
+  in01(a.range_outlier_probability, "range_outlier_probability");
+  in01(a.range_dropout_probability, "range_dropout_probability");
   p.require(std::isfinite(a.pressure_noise_pa) && a.pressure_noise_pa >= 0, "augment.pressure_noise_pa", "must be >= 0");
 }
 

@@ -39,11 +39,18 @@ struct AugmentOptions {
   double blur_probability = 0.0;  ///< chance of a 3x3 box blur
   double turbidity = 0.0;         ///< blend toward the image mean by up to this fraction
   double range_jitter_m = 0.0;    ///< Gaussian jitter of each range before the heatmap [m]
+  /// Chance that a ranger's reading is replaced by a spurious echo, uniform over the OAFM's
+  /// [lower_m, upper_m], before the heatmap: the rangers' isolated outlier pings, which a network
+  /// trained on few of them follows (docs/estimators.md).
+  double range_outlier_probability = 0.0;
+  double range_dropout_probability = 0.0;  ///< chance that a ranger's reading is dropped (no echo)
   double pressure_noise_pa = 0.0; ///< additive Gaussian noise on every pressure value [Pa]
 
+  /// True when the ranges behind the heatmap are perturbed (and the heatmap rebuilt).
+  bool ranges() const { return range_jitter_m > 0 || range_outlier_probability > 0 || range_dropout_probability > 0; }
   bool any() const {
     return brightness > 0 || contrast > 0 || image_noise_sd > 0 || blur_probability > 0 || turbidity > 0 ||
-           range_jitter_m > 0 || pressure_noise_pa > 0;
+           ranges() || pressure_noise_pa > 0;
   }
   template <class V>
   void fields(V& v) {
@@ -53,6 +60,9 @@ struct AugmentOptions {
     v("blur_probability", blur_probability, "probability of a 3x3 box blur");
     v("turbidity", turbidity, "blend toward the image mean by a uniform fraction up to this");
     v("range_jitter_m", range_jitter_m, "Gaussian jitter of the ranges behind the heatmap [m]");
+    v("range_outlier_probability", range_outlier_probability,
+      "chance a ranger's reading becomes a spurious echo, uniform over the OAFM's [lower_m, upper_m]");
+    v("range_dropout_probability", range_dropout_probability, "chance a ranger's reading is dropped (no echo)");
     v("pressure_noise_pa", pressure_noise_pa, "Gaussian noise added to the pressure window [Pa]");
   }
 };
