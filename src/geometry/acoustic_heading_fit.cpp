@@ -47,11 +47,11 @@ HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFi
     c.heading_rad = fit.heading_rad;
     if (fit.association[i]) {
       c.part = fit.association[i]->part;
-      c.edge_rad = b.half_angle_rad + margin;
+      c.set_edge(b.half_angle_rad + margin);
       c.inside = true;
       h.cones.push_back(c);
     } else if ((*classes)[i] == EchoClass::kBackground) {
-      c.edge_rad = b.half_angle_rad - margin;
+      c.set_edge(b.half_angle_rad - margin);
       c.inside = false;
       for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
         c.part = p;
@@ -280,18 +280,33 @@ std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel&
 
 }  // namespace
 
-HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
-                       const std::vector<EchoClass>& classes, double heading, const SeedPositions& seeds,
-                       bool covariance) {
-  // Rank the seeds by their score; refine the best few distinct ones and keep the best result.
-  auto ranked = ranked_seeds(model, cal, ranges, classes, heading, seeds);
-  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+RankedSeeds rank_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                       const std::vector<EchoClass>& classes, double heading, const SeedPositions& seeds) {
+  RankedSeeds r;
+  r.heading_rad = heading;
+  r.seeds = ranked_seeds(model, cal, ranges, classes, heading, seeds);
+  // Order indices, not the fits (each carries a vector): the ties keep the order of the seeds.
+  r.order.resize(r.seeds.size());
+  for (std::size_t k = 0; k < r.order.size(); ++k) r.order[k] = k;
+  std::stable_sort(r.order.begin(), r.order.end(),
+                   [&](std::size_t a, std::size_t b) { return r.seeds[a].first < r.seeds[b].first; });
+  return r;
+}
+
+double RankedSeeds::best_score() const {
+  return order.empty() ? std::numeric_limits<double>::infinity() : seeds[order.front()].first;
+}
+
+HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                        const std::vector<EchoClass>& classes, const RankedSeeds& ranked, bool covariance) {
+  // Refine the best few distinct seeds and keep the best result.
   HeadingFit best;
-  best.heading_rad = heading;
+  best.heading_rad = ranked.heading_rad;
   best.score = std::numeric_limits<double>::infinity();
   std::vector<Eigen::Vector2d> tried;
   const auto starts = static_cast<std::size_t>(model.options().starts);
-  for (const auto& [score, start] : ranked) {
+  for (std::size_t k : ranked.order) {
+    const HeadingFit& start = ranked.seeds[k].second;
     if (tried.size() >= starts) break;
     bool near = false;
     const double sep = std::max(0.02, 0.04 * (start.xy - model.beams().front().origin_world_m.head<2>()).norm());
@@ -303,6 +318,12 @@ HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration
   }
   if (best.solved && covariance) heading_fit_covariance(model, best);
   return best;
+}
+
+HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                       const std::vector<EchoClass>& classes, double heading, const SeedPositions& seeds,
+                       bool covariance) {
+  return refine_seeds(model, cal, ranges, classes, rank_seeds(model, cal, ranges, classes, heading, seeds), covariance);
 }
 
 }  // namespace trifuse::geometry

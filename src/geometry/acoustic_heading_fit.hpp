@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -44,6 +45,23 @@ SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::Vector
 double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
                   const std::vector<EchoClass>& classes, const Eigen::Vector2d& xy, double heading_rad,
                   std::vector<std::optional<EchoAssociation>>* association = nullptr, int* violations = nullptr);
+
+/// The seeds of one heading, scored: the sweep at the options' seed_coarse_step_deg, then at
+/// seed_step_deg around its best few bearings, then the pairwise points.
+struct RankedSeeds {
+  double heading_rad = 0.0;
+  std::vector<std::pair<double, HeadingFit>> seeds;  ///< (score, seed after its radial step)
+  std::vector<std::size_t> order;                    ///< indices into seeds, best score first
+  /// The best seed's score (infinity without a seed that explains 2 echoes).
+  double best_score() const;
+};
+RankedSeeds rank_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                       const std::vector<EchoClass>& classes, double heading_rad, const SeedPositions& seeds);
+
+/// Refines the options' `starts` best distinct seeds of one heading and keeps the best fit.
+/// Computes the covariance (closed form) when `covariance` is true.
+HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
+                        const std::vector<EchoClass>& classes, const RankedSeeds& ranked, bool covariance);
 
 /// Fits the position for one heading from the best of `seeds`: the sweep is scored at the
 /// options' seed_coarse_step_deg, then at seed_step_deg around its best few bearings. Computes

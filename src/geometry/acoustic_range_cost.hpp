@@ -2,6 +2,8 @@
 // nearest surface of the leader part it is associated with, normalized by the range noise.
 #pragma once
 
+#include <cmath>
+
 #include <ceres/autodiff_cost_function.h>
 
 #include <Eigen/Core>
@@ -10,6 +12,13 @@
 #include "trifuse/geometry/leader_hull.hpp"
 
 namespace trifuse::geometry {
+
+/// The value of a scalar or of a Ceres Jet (its real part).
+inline double scalar_of(double x) { return x; }
+template <class J>
+double scalar_of(const J& jet) {
+  return jet.a;
+}
 
 /// Residual (corrected echo range - model range) / sigma over the leader's position (x, y) [m].
 /// `corrected_range_m` is the reading less the calibrated bias of that ranger and part.
@@ -55,9 +64,15 @@ struct BeamConeCost {
   Eigen::Vector3d axis_world = Eigen::Vector3d::UnitY();  ///< unit
   double target_z_m = 0.0;
   double heading_rad = 0.0;
-  double edge_rad = 0.3;       ///< the cone edge used (half-angle +- margin)
   bool inside = true;
   double softness_rad = 0.01;  ///< angle beyond the edge that costs one unit
+
+  /// The cone edge used (half-angle +- margin) [rad].
+  void set_edge(double rad) {
+    edge_rad_ = rad;
+    cos_edge_ = std::cos(rad);
+  }
+  double edge_rad() const { return edge_rad_; }
 
   template <class T>
   bool operator()(const T* const position_xy, T* residual) const {
@@ -72,11 +87,18 @@ struct BeamConeCost {
     hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes, q);
     const T vx = q[0] - T(ranger_world_m.x()), vy = q[1] - T(ranger_world_m.y()), vz = q[2] - T(ranger_world_m.z());
     const T dot = vx * axis_world.x() + vy * axis_world.y() + vz * axis_world.z();
+    // Most constraints hold: decide on the cosines (no atan2) and take the angle only beyond the edge.
+    const double sx = scalar_of(vx), sy = scalar_of(vy), sz = scalar_of(vz);
+    const double cos_angle = scalar_of(dot) / std::sqrt(sx * sx + sy * sy + sz * sz + 1e-300);
+    if (inside ? cos_angle >= cos_edge_ : cos_angle <= cos_edge_) {
+      residual[0] = T(0);
+      return true;
+    }
     const T cx = vy * axis_world.z() - vz * axis_world.y();
     const T cy = vz * axis_world.x() - vx * axis_world.z();
     const T cz = vx * axis_world.y() - vy * axis_world.x();
     const T angle = atan2(sqrt(cx * cx + cy * cy + cz * cz + T(1e-18)), dot);
-    const T excess = inside ? angle - T(edge_rad) : T(edge_rad) - angle;
+    const T excess = inside ? angle - T(edge_rad_) : T(edge_rad_) - angle;
     residual[0] = excess > T(0) ? excess / T(softness_rad) : T(0);
     return true;
   }
@@ -84,6 +106,10 @@ struct BeamConeCost {
   static ceres::CostFunction* create(const BeamConeCost& cost) {
     return new ceres::AutoDiffCostFunction<BeamConeCost, 1, 2>(new BeamConeCost(cost));
   }
+
+ private:
+  double edge_rad_ = 0.3;
+  double cos_edge_ = std::cos(0.3);
 };
 
 }  // namespace trifuse::geometry

@@ -1,7 +1,9 @@
 #include "trifuse/geometry/acoustic_trilateration.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "acoustic_calibration.hpp"
 #include "acoustic_echo_model.hpp"
@@ -83,6 +85,8 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
   p.require(std::isfinite(seed_coarse_step_deg) && seed_coarse_step_deg >= 0 && seed_coarse_step_deg <= 30,
             "seed_coarse_step_deg", "must be in [0, 30] deg (got " + format_number(seed_coarse_step_deg) + ")");
   p.require(starts >= 1 && starts <= 50, "starts", "must be in [1, 50] (got " + std::to_string(starts) + ")");
+  p.require(!std::isnan(heading_prune_cost) && heading_prune_cost >= 0, "heading_prune_cost",
+            "must be >= 0 (inf: refine every heading) (got " + format_number(heading_prune_cost) + ")");
   return p.take();
 }
 
@@ -128,9 +132,20 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
     return Estimate::invalid(std::to_string(candidates) + " echo(es) not explained by the background: the leader needs 2 beams");
 
   const auto starts = seed_positions(model, ranges, classes);
-  std::vector<HeadingFit> fits;
+  // Score every heading's seeds first; refine only the headings whose best seed is within
+  // heading_prune_cost of the best seed of all (the others could not carry posterior weight).
+  std::vector<RankedSeeds> ranked;
+  double best_seed = std::numeric_limits<double>::infinity();
   for (double h : options_.heading_hypotheses_deg) {
-    HeadingFit f = fit_heading(model, cal, ranges, classes, h * kDeg, starts, false);
+    best_seed = std::min(best_seed, ranked.emplace_back(rank_seeds(model, cal, ranges, classes, h * kDeg, starts)).best_score());
+  }
+  std::vector<HeadingFit> fits;
+  std::array<bool, 3> seen = {false, false, false};  // directions whose probability the fits decide
+  for (const RankedSeeds& r : ranked) {
+    const bool pruned = !(r.best_score() <= best_seed + options_.heading_prune_cost);
+    if (pruned && std::isfinite(r.best_score())) seen[static_cast<std::size_t>(direction_of_heading(r.heading_rad))] = true;
+    if (pruned) continue;
+    HeadingFit f = refine_seeds(model, cal, ranges, classes, r, false);
     if (f.solved) fits.push_back(std::move(f));
   }
   if (fits.empty()) return Estimate::invalid("fewer than 2 echoes fit one leader pose");
@@ -169,17 +184,13 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
   e.position_world_m = mean;
   e.covariance_m2 = cov;
   std::array<double, 3> p = {0.0, 0.0, 0.0};
-  bool all_classes = false;
-  {
-    std::array<bool, 3> seen = {false, false, false};
-    for (std::size_t k = 0; k < fits.size(); ++k) {
-      const auto d = static_cast<std::size_t>(direction_of_heading(fits[k].heading_rad));
-      p[d] += w[k];
-      seen[d] = true;
-    }
-    all_classes = seen[0] && seen[1] && seen[2];
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    const auto d = static_cast<std::size_t>(direction_of_heading(fits[k].heading_rad));
+    p[d] += w[k];
+    seen[d] = true;
   }
-  if (options_.direction_from_heading && all_classes) e.direction_prob = p;
+  // Every direction needs a hypothesis that was fitted or pruned as far worse; else they stay uniform.
+  if (options_.direction_from_heading && seen[0] && seen[1] && seen[2]) e.direction_prob = p;
   e.d = e.direction_prob[2] + 0.5 * e.direction_prob[1];
   const auto top = std::max_element(w.begin(), w.end());
   if (*top >= 0.9) e.heading_rad = fits[static_cast<std::size_t>(top - w.begin())].heading_rad;

@@ -44,7 +44,7 @@ HeadingResiduals problem(const Eigen::Vector2d& truth, double heading, double ou
     c.axis_world = Eigen::Vector3d(std::sin((i - 1.5) * 0.17), std::cos((i - 1.5) * 0.17), 0).normalized();
     c.target_z_m = 0.25;
     c.heading_rad = heading;
-    c.edge_rad = 0.25;
+    c.set_edge(0.25);
     c.inside = i < 3;
     h.cones.push_back(c);
   }

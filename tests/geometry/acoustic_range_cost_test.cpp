@@ -65,7 +65,7 @@ TEST(BeamConeCost, JacobianMatchesNumericalDerivativesWhereTheConstraintIsActive
       c.axis_world = axis;
       c.target_z_m = 0.25;
       c.heading_rad = 0.3;
-      c.edge_rad = 18 * M_PI / 180;
+      c.set_edge(18 * M_PI / 180);
       c.inside = inside;
       std::unique_ptr<ceres::CostFunction> f(BeamConeCost::create(c));
       double r = 0;
@@ -80,7 +80,7 @@ TEST(BeamConeCost, JacobianMatchesNumericalDerivativesWhereTheConstraintIsActive
   c.ranger_world_m = kRanger;
   c.axis_world = Eigen::Vector3d::UnitY();
   c.target_z_m = 0.25;
-  c.edge_rad = 0.3;
+  c.set_edge(0.3);
   c.inside = true;
   const Eigen::Vector2d ahead(0.97, 1.5);
   double r = 0;

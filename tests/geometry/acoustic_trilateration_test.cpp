@@ -3,6 +3,7 @@
 // (3.5 m ahead) heard by the others.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -83,6 +84,33 @@ TEST(AcousticTrilateration, WithEveryHeadingHypothesisTheEstimateStaysNearAndHon
   EXPECT_NEAR(e.d, e.direction_prob[2] + 0.5 * e.direction_prob[1], 1e-12);
 }
 
+TEST(AcousticTrilateration, PruningTheHeadingsFarBehindKeepsTheEstimateAndDecidesTheirDirection) {
+  Scene scene;
+  AcousticTrilaterationOptions every = AcousticTrilaterationOptions{};
+  every.heading_prune_cost = std::numeric_limits<double>::infinity();
+  AcousticTrilaterationOptions only_best = AcousticTrilaterationOptions{};
+  only_best.heading_prune_cost = 0.0;
+  AcousticTrilateration pruned("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  AcousticTrilateration all("acoustic", scene.rig, every);
+  AcousticTrilateration best("acoustic", scene.rig, only_best);
+  int decided = 0;
+  for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(1.1, 2.9),
+                                       Eigen::Vector2d(0.9, 1.5), Eigen::Vector2d(1.0, 0.8)}) {
+    const Observation obs = scene.observe(truth);
+    const Estimate a = all.estimate(obs), p = pruned.estimate(obs), b = best.estimate(obs);
+    ASSERT_TRUE(a.valid && p.valid && b.valid) << truth.transpose();
+    // The default margin (15) prunes only hypotheses that could not carry weight: same estimate.
+    EXPECT_LT((a.position_world_m - p.position_world_m).norm(), 1e-9) << truth.transpose();
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.direction_prob[k], p.direction_prob[k], 1e-6) << truth.transpose();
+    // With no margin only the best seed's heading is refined; the pruned ones get probability 0,
+    // not a uniform "unknown".
+    const double top = *std::max_element(b.direction_prob.begin(), b.direction_prob.end());
+    decided += top == 1.0;
+    EXPECT_TRUE(top == 1.0 || std::abs(top - 1.0 / 3) < 1e-12) << truth.transpose();
+  }
+  EXPECT_GT(decided, 0);
+}
+
 TEST(AcousticTrilateration, EchoesMatchingTheBackgroundAreGated) {
   Scene scene;
   const AcousticEchoModel model(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
@@ -160,13 +188,14 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
   o.environment_map.resolution_m = 0;
   o.covariance_range_edges_m = {2.0, 1.0};
   o.starts = 0;
+  o.heading_prune_cost = kNaN;
   const auto problems = o.validate();
   std::set<std::string> keys;
   for (const auto& p : problems) keys.insert(p.key);
   for (const char* k : {"hull.hull_diameter_m", "heading_hypotheses_deg[1]", "noise.sigma_floor_m", "loss_scale_sigma",
-                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts"})
+                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost"})
     EXPECT_EQ(keys.count(k), 1u) << k;
-  EXPECT_EQ(problems.size(), 7u);
+  EXPECT_EQ(problems.size(), 8u);
   EXPECT_TRUE(AcousticTrilaterationOptions{}.validate().empty());
   EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
 }

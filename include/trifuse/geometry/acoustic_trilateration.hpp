@@ -66,6 +66,8 @@ struct AcousticTrilaterationOptions {
   int starts = 3;                       ///< distinct starting positions refined per heading hypothesis
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
+  /// A heading whose best seed scores this much worse than the best seed of all is not refined.
+  double heading_prune_cost = 15.0;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -98,6 +100,8 @@ struct AcousticTrilaterationOptions {
     v("seed_step_deg", seed_step_deg, "bearing step of the starting-position sweep [deg]");
     v("seed_coarse_step_deg", seed_coarse_step_deg,
       "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
+    v("heading_prune_cost", heading_prune_cost,
+      "a heading whose best seed scores this much above the best seed of all is not refined; inf: refine all");
   }
 };
 
