@@ -4,6 +4,8 @@
 #include <Eigen/Dense>
 
 #include "trifuse/eval/visibility.hpp"
+#include "trifuse/sim/ranger_model.hpp"
+#include "trifuse/sim/scene.hpp"
 
 namespace trifuse::eval {
 namespace {
@@ -78,6 +80,46 @@ TEST(Visibility, CrlbMatchesTheFisherInformationByHand) {
   EXPECT_GT(*b, 0.05);
   // One beam with an echo: no bound.
   EXPECT_FALSE(range_crlb_m(rig, t, {3, 0}, RangeReadings{Eigen::Vector4d(std::nan(""), 1.0, 1.0, 1.0), {}}, n).has_value());
+}
+
+// What crlb_m assumes and the simulated leader does not: a point target, whose range moves with
+// the unit vector u from each ranger. The leader's tail is a flat disc: straight ahead, every
+// beam's (noiseless) first echo comes off that face and does not move when the leader moves
+// sideways, so the x information the bound credits is not in the echoes. An estimator's
+// rmse_over_crlb above 1 on these rows is the bound's optimism, not only the estimator's loss.
+TEST(Visibility, ThePointTargetCrlbCreditsLateralInformationTheFlatTailDoesNotGive) {
+  const SensorRig rig = SensorRig::paper_default();
+  const sim::RangerModel ranger(sim::AcousticSimOptions{}, sim::Water::pool(), rig.rangers);
+  const Eigen::Isometry3d T = rig.T_world_head_iso();
+  const auto echo_range = [&](double x, double y, int beam, bool* target) {
+    sim::TargetPose pose;
+    pose.x_m = x;
+    pose.y_m = y;
+    pose.z_m = T.translation().z();
+    const sim::PingTruth e = ranger.echo(sim::Scene(sim::PoolGeometry{}, sim::TargetGeometry{}, pose), T, beam);
+    *target = e.echo == sim::EchoSource::kTarget;
+    return e.true_range_m;
+  };
+  const double h = 0.005;
+  for (double y : {0.9, 1.7}) {
+    double point_ux = 0.0;
+    int heard = 0;
+    for (int i = 0; i < static_cast<int>(rig.rangers.size()); ++i) {
+      bool t0 = false, tx1 = false, tx2 = false, ty1 = false, ty2 = false;
+      echo_range(1.0, y, i, &t0);
+      const double gx = (echo_range(1.0 + h, y, i, &tx1) - echo_range(1.0 - h, y, i, &tx2)) / (2 * h);
+      const double gy = (echo_range(1.0, y + h, i, &ty1) - echo_range(1.0, y - h, i, &ty2)) / (2 * h);
+      if (!(t0 && tx1 && tx2 && ty1 && ty2)) continue;
+      ++heard;
+      const Eigen::Vector3d s = T * rig.rangers[static_cast<std::size_t>(i)].position_head_m;
+      const Eigen::Vector2d u = (Eigen::Vector2d(1.0, y) - s.head<2>()).normalized();
+      point_ux = std::max(point_ux, std::abs(u.x()));
+      EXPECT_NEAR(gy, 1.0, 0.05) << "y " << y << " beam " << i;  // the echo follows the leader in range
+      EXPECT_LT(std::abs(gx), 0.03) << "y " << y << " beam " << i;  // ... and not sideways
+    }
+    EXPECT_EQ(heard, 4) << "y " << y;
+    EXPECT_GT(point_ux, 0.07) << "y " << y;  // what the point model credits the outer beams with
+  }
 }
 
 }  // namespace
