@@ -99,22 +99,36 @@ Observation CaseReader::observation(std::size_t frame, const ObservationOptions&
   if (options.camera && options.load_images) obs.stereo = load_images(frame);
 
   if (options.acoustic && ranger_count_ > 0) {
+    const auto rangers = static_cast<Eigen::Index>(ranger_count_);
+    const int history = options.range_history_pings;
     RangeReadings r;
-    r.range_m = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(ranger_count_), kNaN);
-    r.age_s = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(ranger_count_), kNaN);
+    r.range_m = Eigen::VectorXd::Constant(rangers, kNaN);
+    r.age_s = Eigen::VectorXd::Constant(rangers, kNaN);
+    if (history > 0) {
+      r.previous_range_m = Eigen::MatrixXd::Constant(rangers, history, kNaN);
+      r.previous_age_s = Eigen::MatrixXd::Constant(rangers, history, kNaN);
+    }
     bool any = false;
     for (std::size_t k = 0; k < ranger_count_; ++k) {
       const auto& pings = pings_by_sensor_[k];
-      // Latest ping at or before t.
+      // Latest ping at or before t, then the ones before it, while fresh.
       const auto it = std::upper_bound(pings.begin(), pings.end(), t + kTimeTolerance_s,
                                        [this](double tt, std::size_t i) { return tt < acoustic_[i].t_s; });
-      if (it == pings.begin()) continue;
-      const RangeRow& ping = acoustic_[*(it - 1)];
-      const double age = std::max(0.0, t - ping.t_s);
-      if (age > options.max_range_age_s + kTimeTolerance_s) continue;
-      r.range_m[static_cast<Eigen::Index>(k)] = ping.range_m;
-      r.age_s[static_cast<Eigen::Index>(k)] = age;
-      any = true;
+      const auto n = static_cast<int>(it - pings.begin());
+      for (int j = 0; j <= history && j < n; ++j) {
+        const RangeRow& ping = acoustic_[*(it - 1 - j)];
+        const double age = std::max(0.0, t - ping.t_s);
+        if (age > options.max_range_age_s + kTimeTolerance_s) break;
+        const auto row = static_cast<Eigen::Index>(k);
+        if (j == 0) {
+          r.range_m[row] = ping.range_m;
+          r.age_s[row] = age;
+          any = true;
+        } else {
+          r.previous_range_m(row, j - 1) = ping.range_m;
+          r.previous_age_s(row, j - 1) = age;
+        }
+      }
     }
     if (any) obs.ranges = std::move(r);
   }

@@ -65,7 +65,11 @@ std::string DatasetSource::content_key() const {
   std::ifstream header(reader_.dir() + "/dataset.yaml", std::ios::binary);
   // The modality switches are left out: they choose which parts are delivered, not their values.
   key << header.rdbuf() << "\n--\nwindow " << options_.pressure_window_samples << " x " << options_.pressure_period_s
-      << " s, max range age " << options_.max_range_age_s << " s\n--\n";
+      << " s, max range age " << options_.max_range_age_s << " s";
+  // Keys written before the ping history existed stay valid while it has its default length.
+  if (options_.range_history_pings != ObservationOptions{}.range_history_pings)
+    key << ", " << options_.range_history_pings << " previous pings";
+  key << "\n--\n";
   for (std::size_t i = 0; i < case_ids_.size(); ++i) {
     key << case_ids_[i] << ':';
     for (const std::size_t f : frames_[i]) key << ' ' << f;

@@ -53,13 +53,14 @@ std::vector<Sample> collect(const AcousticEchoModel& model, const LabelledSource
   std::vector<Sample> out;
   std::map<std::tuple<std::string, int, int>, std::size_t> groups;
   std::vector<EchoClass> classes;
+  RangeReadings readings;
   train.for_each([&](const Observation& obs, const GroundTruth& truth) {
-    if (!obs.ranges || model.classify(*obs.ranges, classes)) return;
+    if (!obs.ranges || model.readings(*obs.ranges, readings) || model.classify(readings, classes)) return;
     const Eigen::Vector2d xy(truth.x_m, truth.y_m);
     for (std::size_t i = 0; i < classes.size(); ++i) {
       if (classes[i] != EchoClass::kCandidate) continue;
       const int ri = static_cast<int>(i);
-      const double r = obs.ranges->range_m[ri];
+      const double r = readings.range_m[ri];
       const auto a = model.associate(ri, r, xy, truth.heading_rad, none, model.options().calibration_gate_m);
       if (!a) continue;
       Sample s;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "trifuse/core/range_consensus.hpp"
+
 namespace trifuse::geometry {
 
 namespace {
@@ -73,6 +75,15 @@ std::optional<std::string> AcousticEchoModel::classify(const RangeReadings& in, 
     }
   }
   return std::nullopt;
+}
+
+std::optional<std::string> AcousticEchoModel::readings(const RangeReadings& in, RangeReadings& out) const {
+  if (!options_.ping_consensus) {
+    out.range_m = in.range_m;
+    out.age_s = in.age_s;
+    return std::nullopt;
+  }
+  return consensus_ranges(in, RangeConsensusOptions{options_.ping_agreement_m, options_.max_age_s}, out);
 }
 
 double AcousticEchoModel::sigma_m(double r, const AcousticCalibration& cal) const {

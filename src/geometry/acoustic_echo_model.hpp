@@ -53,6 +53,9 @@ class AcousticEchoModel {
   /// Sorts each reading into a class; returns the reason when the readings cannot be used at all
   /// (wrong size, infinite values, negative ages).
   std::optional<std::string> classify(const RangeReadings& readings, std::vector<EchoClass>& classes) const;
+  /// The readings the estimator works on: with ping_consensus, each ranger's consensus of its
+  /// fresh pings (consensus_ranges), else the latest pings. The reason when the pings are malformed.
+  std::optional<std::string> readings(const RangeReadings& in, RangeReadings& out) const;
 
   /// Total SD [m] of an echo at range r: noise(r) and model error in quadrature.
   double sigma_m(double range_m, const AcousticCalibration& cal) const;

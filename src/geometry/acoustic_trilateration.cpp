@@ -58,6 +58,8 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
   p.require(std::isfinite(cone_margin_deg) && cone_margin_deg >= 0 && cone_margin_deg < 30, "cone_margin_deg",
             "must be in [0, 30) deg (got " + format_number(cone_margin_deg) + ")");
   p.require(std::isfinite(max_age_s) && max_age_s > 0, "max_age_s", "must be > 0 (got " + format_number(max_age_s) + ")");
+  p.require(std::isfinite(ping_agreement_m) && ping_agreement_m >= 0, "ping_agreement_m",
+            "must be >= 0 (got " + format_number(ping_agreement_m) + ")");
   p.nested("environment_map", environment_map.validate());
   p.require(background_rings >= 1 && background_rings <= 30, "background_rings",
             "must be in [1, 30] (got " + std::to_string(background_rings) + ")");
@@ -124,9 +126,11 @@ Estimate AcousticTrilateration::estimate_impl(const Observation& obs) { return s
 Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes) const {
   const AcousticEchoModel& model = state_->model;
   const AcousticCalibration& cal = state_->calibration;
+  RangeReadings readings;
+  if (auto why = model.readings(*obs.ranges, readings)) return Estimate::invalid(*why, InvalidReason::kBadInput);
   std::vector<EchoClass> classes;
-  if (auto why = model.classify(*obs.ranges, classes)) return Estimate::invalid(*why, InvalidReason::kBadInput);
-  const Eigen::VectorXd& ranges = obs.ranges->range_m;
+  if (auto why = model.classify(readings, classes)) return Estimate::invalid(*why, InvalidReason::kBadInput);
+  const Eigen::VectorXd& ranges = readings.range_m;
   const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
   if (candidates < 2)
     return Estimate::invalid(std::to_string(candidates) + " echo(es) not explained by the background: the leader needs 2 beams");

@@ -58,6 +58,37 @@ TEST_F(CaseReaderTest, RangesAreLatestPingPerRangerWithAge) {
   EXPECT_NEAR(later.ranges->age_s[3], 0.15, 1e-12);
 }
 
+TEST_F(CaseReaderTest, ThePingsBeforeTheLatestComeNewestFirstWhileFresh) {
+  const CaseReader c0 = open("c0");
+  ObservationOptions o;
+  o.load_images = false;
+  const RangeReadings r = *c0.observation(0, o).ranges;  // t = 2.0, each ranger pinged every 0.2 s
+  ASSERT_EQ(r.previous_range_m.rows(), 4);
+  ASSERT_EQ(r.previous_range_m.cols(), 2);
+  ASSERT_EQ(r.previous_age_s.rows(), 4);
+  ASSERT_EQ(r.previous_age_s.cols(), 2);
+  // Sensor 0: latest ping 40, then 36 and 32; sensor 2: 38 (no echo), then 34 and 30.
+  EXPECT_DOUBLE_EQ(r.previous_range_m(0, 0), range_of_ping(36));
+  EXPECT_NEAR(r.previous_age_s(0, 0), 0.20, 1e-12);
+  EXPECT_DOUBLE_EQ(r.previous_range_m(0, 1), range_of_ping(32));
+  EXPECT_NEAR(r.previous_age_s(0, 1), 0.40, 1e-12);
+  EXPECT_DOUBLE_EQ(r.previous_range_m(2, 0), range_of_ping(34));
+  // Sensor 1: 37, then 33 (0.35 s old); 29 is 0.55 s old, beyond the default 0.5 s: no ping.
+  EXPECT_DOUBLE_EQ(r.previous_range_m(1, 0), range_of_ping(33));
+  EXPECT_TRUE(std::isnan(r.previous_range_m(1, 1)));
+  EXPECT_TRUE(std::isnan(r.previous_age_s(1, 1)));
+  // A ping older than max_range_age_s is no ping: with 0.3 s only the first previous one is left.
+  o.max_range_age_s = 0.3;
+  const RangeReadings fresh = *c0.observation(0, o).ranges;
+  EXPECT_DOUBLE_EQ(fresh.previous_range_m(0, 0), range_of_ping(36));
+  EXPECT_TRUE(std::isnan(fresh.previous_range_m(0, 1)));
+  EXPECT_TRUE(std::isnan(fresh.previous_age_s(0, 1)));
+  o.range_history_pings = 0;
+  EXPECT_EQ(c0.observation(0, o).ranges->previous_range_m.size(), 0);
+  o.range_history_pings = -1;
+  EXPECT_FALSE(o.validate().empty());
+}
+
 TEST_F(CaseReaderTest, StaleRangerReadsNaNUnlessAgeAllows) {
   const CaseReader c1 = open("c1");
   ObservationOptions o;

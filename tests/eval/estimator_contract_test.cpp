@@ -97,6 +97,19 @@ std::vector<Mutation> mutations() {
       {"three ages for four ranges", ac, [=](Observation& o) { o.ranges->age_s = Eigen::Vector3d::Zero(); }},
       {"negative reading ages", ac, [=](Observation& o) { o.ranges->age_s.setConstant(-0.1); }},
       {"infinite reading ages", ac, [=](Observation& o) { o.ranges->age_s.setConstant(inf); }},
+      // Previous pings are optional input; an estimator that reads them must refuse malformed ones.
+      {"previous pings agreeing with the latest", std::nullopt, [=](Observation& o) {
+         o.ranges->previous_range_m = o.ranges->range_m.replicate(1, 2);
+         o.ranges->previous_age_s = Eigen::MatrixXd::Constant(o.ranges->range_m.size(), 2, 0.1);
+       }},
+      {"previous pings for three of four rangers", std::nullopt, [=](Observation& o) {
+         o.ranges->previous_range_m = Eigen::MatrixXd::Constant(3, 2, 1.0);
+         o.ranges->previous_age_s = Eigen::MatrixXd::Constant(3, 2, 0.1);
+       }},
+      {"infinite previous pings", std::nullopt, [=](Observation& o) {
+         o.ranges->previous_range_m = Eigen::MatrixXd::Constant(o.ranges->range_m.size(), 2, inf);
+         o.ranges->previous_age_s = Eigen::MatrixXd::Constant(o.ranges->range_m.size(), 2, 0.1);
+       }},
       {"empty images", cam, [=](Observation& o) { o.stereo = StereoImages{cv::Mat(), cv::Mat()}; }},
       {"small images", cam, [=](Observation& o) { o.stereo = StereoImages{cv::Mat(10, 10, CV_8UC3, cv::Scalar::all(9)), cv::Mat(10, 10, CV_8UC3)}; }},
       {"images twice the rig's size (the intrinsics scale)", std::nullopt, [=](Observation& o) { o.stereo = images(480, 640, CV_8UC3); }},

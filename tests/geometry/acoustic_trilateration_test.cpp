@@ -111,6 +111,35 @@ TEST(AcousticTrilateration, PruningTheHeadingsFarBehindKeepsTheEstimateAndDecide
   EXPECT_GT(decided, 0);
 }
 
+TEST(AcousticTrilateration, ALatestPingThePreviousOnesOutvoteIsNotUsed) {
+  Scene scene;
+  const Eigen::Vector2d truth(1.05, 1.0);
+  std::vector<bool> heard;
+  Observation obs = scene.observe(truth, &heard);
+  RangeReadings& r = obs.ranges.value();
+  const auto beam = static_cast<Eigen::Index>(std::find(heard.begin(), heard.end(), true) - heard.begin());
+  ASSERT_LT(beam, r.range_m.size());
+  r.previous_range_m = r.range_m.replicate(1, 2);
+  r.previous_age_s = Eigen::MatrixXd::Constant(r.range_m.size(), 2, 0.1);
+  const Estimate clean = AcousticTrilateration("acoustic", scene.rig, straight_only()).estimate(obs);
+  ASSERT_TRUE(clean.valid) << clean.invalid_reason;
+  r.range_m[beam] += 0.03;  // one ping 3 cm long in a beam that hears the leader: within the association gate
+  const Estimate voted = AcousticTrilateration("acoustic", scene.rig, straight_only()).estimate(obs);
+  ASSERT_TRUE(voted.valid) << voted.invalid_reason;
+  EXPECT_LT((voted.position_world_m - clean.position_world_m).norm(), 1e-9);
+  AcousticTrilaterationOptions latest = straight_only();
+  latest.ping_consensus = false;
+  const Estimate fooled = AcousticTrilateration("acoustic", scene.rig, latest).estimate(obs);
+  ASSERT_TRUE(fooled.valid) << fooled.invalid_reason;
+  EXPECT_GT((fooled.position_world_m - clean.position_world_m).norm(), 1e-3);
+  // Malformed previous pings are bad input, named.
+  r.previous_range_m.conservativeResize(2, 2);
+  const Estimate bad = AcousticTrilateration("acoustic", scene.rig, straight_only()).estimate(obs);
+  EXPECT_FALSE(bad.valid);
+  EXPECT_EQ(bad.reason, InvalidReason::kBadInput);
+  EXPECT_NE(bad.invalid_reason.find("previous pings"), std::string::npos) << bad.invalid_reason;
+}
+
 TEST(AcousticTrilateration, EchoesMatchingTheBackgroundAreGated) {
   Scene scene;
   const AcousticEchoModel model(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
@@ -189,13 +218,14 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
   o.covariance_range_edges_m = {2.0, 1.0};
   o.starts = 0;
   o.heading_prune_cost = kNaN;
+  o.ping_agreement_m = -1;
   const auto problems = o.validate();
   std::set<std::string> keys;
   for (const auto& p : problems) keys.insert(p.key);
   for (const char* k : {"hull.hull_diameter_m", "heading_hypotheses_deg[1]", "noise.sigma_floor_m", "loss_scale_sigma",
-                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost"})
+                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost", "ping_agreement_m"})
     EXPECT_EQ(keys.count(k), 1u) << k;
-  EXPECT_EQ(problems.size(), 8u);
+  EXPECT_EQ(problems.size(), 9u);
   EXPECT_TRUE(AcousticTrilaterationOptions{}.validate().empty());
   EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
 }

@@ -22,6 +22,10 @@ struct StereoImages {
 struct RangeReadings {
   Eigen::VectorXd range_m;  ///< one entry per ranger
   Eigen::VectorXd age_s;    ///< time since that reading was taken (>= 0); NaN when there was none
+  /// The pings before the latest, newest first: rangers x pings, NaN where that ping heard no
+  /// echo or there was no such ping. Empty when the source delivers the latest pings only.
+  Eigen::MatrixXd previous_range_m;
+  Eigen::MatrixXd previous_age_s;  ///< their ages (same shape); NaN where there was no ping
 };
 
 /// A window of relative pressures (still-water baseline removed), oldest sample first.

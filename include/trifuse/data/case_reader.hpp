@@ -57,6 +57,7 @@ class CaseReader {
   /// - ranges: the latest ping of each ranger at or before the frame time, with its age; a ranger
   ///   with no ping, or only pings older than max_range_age_s, reads NaN with NaN age; a fresh
   ///   ping that heard no echo reads NaN with its age. Absent when no ranger has a fresh ping.
+  ///   The range_history_pings pings before each latest one, while fresh, fill previous_*.
   /// - pressure: ports x window_samples of p - baseline, column c at
   ///   t - (window_samples - 1 - c) * period_s holding the latest sample at or before that time.
   ///   Absent when the window starts before the first sample or the case has no baseline.

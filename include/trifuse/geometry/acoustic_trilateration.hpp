@@ -50,6 +50,8 @@ struct AcousticTrilaterationOptions {
   double outlier_cost = 10.0;           ///< negative log-likelihood charged for an echo left unexplained
   double cone_margin_deg = 1.5;         ///< tolerance of the cone tests (soft cone edge)
   double max_age_s = 0.5;               ///< older readings are ignored
+  bool ping_consensus = true;           ///< a reading most of a ranger's fresh pings agree on replaces its latest
+  double ping_agreement_m = 0.05;       ///< pings within this of each other agree
   EnvironmentMapOptions environment_map;
   int background_rings = 6;             ///< rings of rays cast over each cone to predict the background
   double background_max_incidence_deg = 30.0;  ///< a surface within this of normal incidence is heard
@@ -83,6 +85,9 @@ struct AcousticTrilaterationOptions {
     v("outlier_cost", outlier_cost, "cost (negative log-likelihood) of declaring an echo an outlier");
     v("cone_margin_deg", cone_margin_deg, "tolerance of the beam-cone tests [deg]");
     v("max_age_s", max_age_s, "readings older than this are ignored [s]");
+    v("ping_consensus", ping_consensus,
+      "each ranger reads what most of its fresh pings (latest and previous) agree on, else its latest");
+    v("ping_agreement_m", ping_agreement_m, "pings of one ranger within this of each other agree [m]");
     v("environment_map", environment_map, "the pool, for the predicted background echo");
     v("background_rings", background_rings, "rings of rays over each cone for the background prediction");
     v("background_max_incidence_deg", background_max_incidence_deg, "audible incidence of a surface [deg]");
