@@ -87,6 +87,7 @@ std::string result_options_yaml(const LearnedEstimatorOptions& o) {
   // trained before them keep theirs.
   for (const char* k : {"range_outlier_probability", "range_dropout_probability"})
     if (n["train"]["augment"][k].as<double>() == 0.0) n["train"]["augment"].remove(k);
+  if (!o.range_consensus) n.remove("range_consensus");
   return config::dump(n);
 }
 
@@ -157,7 +158,7 @@ LearnedEstimator::LearnedEstimator(std::string name, LearnedEstimatorOptions opt
     m.cfg = NetworkConfig::load(m.model_source, options.model_set);
   }
   m.rig = rig;
-  m.pre = std::make_shared<const SamplePreprocessor>(m.cfg, rig);
+  m.pre = std::make_shared<const SamplePreprocessor>(m.cfg, rig, options.range_consensus);
   if (!options.checkpoint.empty()) {
     options.checkpoint = resolve(options.checkpoint, source);
     m.load(options.checkpoint);

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/range_consensus.hpp"
 
 namespace trifuse::learned {
 
@@ -61,8 +62,9 @@ std::array<float, 3> network_target(const GroundTruth& truth) {
   return {static_cast<float>(truth.px_n()), static_cast<float>(truth.py_n()), static_cast<float>(truth.d())};
 }
 
-SamplePreprocessor::SamplePreprocessor(const NetworkConfig& cfg, const SensorRig& rig)
+SamplePreprocessor::SamplePreprocessor(const NetworkConfig& cfg, const SensorRig& rig, bool range_consensus)
     : cfg_(checked(cfg, rig)),
+      range_consensus_(range_consensus),
       rig_yaml_(config::dump(rig.to_yaml())),
       oafm_(rig, cfg.input.size_px, cfg.input.size_px, cfg.oafm),
       pressure_(cfg.input, rig.pressure_rate_hz),
@@ -71,8 +73,10 @@ SamplePreprocessor::SamplePreprocessor(const NetworkConfig& cfg, const SensorRig
 Eigen::VectorXd SamplePreprocessor::measured_ranges(const Observation& obs) const {
   Eigen::VectorXd r = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(oafm_.rangers()),
                                                 std::numeric_limits<double>::quiet_NaN());
-  if (obs.ranges && obs.ranges->range_m.size() == r.size()) r = obs.ranges->range_m;
-  return r;
+  if (!obs.ranges || obs.ranges->range_m.size() != r.size()) return r;
+  RangeReadings agreed;
+  if (range_consensus_ && !consensus_ranges(*obs.ranges, RangeConsensusOptions{}, agreed)) return agreed.range_m;
+  return obs.ranges->range_m;
 }
 
 void SamplePreprocessor::preprocess_sensors(const Observation& obs, PreprocessedSample& out) const {
@@ -126,6 +130,7 @@ std::string SamplePreprocessor::preprocessing_id() const {
   n["acoustic_features"] = config::to_yaml(cfg_).operator[]("acoustic_features");
   n["oafm"] = config::to_yaml(cfg_.oafm);
   n["rig"] = YAML::Load(rig_yaml_);
+  if (range_consensus_) n["range_consensus"] = true;  // absent when off: earlier caches keep their keys
   return config::dump(n);
 }
 

@@ -16,6 +16,8 @@
 namespace trifuse::learned {
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 using testing::observation;
 using testing::small_config;
 using testing::source;
@@ -56,6 +58,31 @@ TEST(SampleCache, HoldsWhatTheInferencePreprocessingProduces) {
   const std::vector<float> one = slot_of(SampleCache::build(src, pre, 1), 7), two = slot_of(cache, 7);
   ASSERT_EQ(one.size(), two.size());
   for (std::size_t k = 0; k < one.size(); ++k) ASSERT_EQ(one[k], two[k]) << k;  // workers change nothing
+}
+
+TEST(SamplePreprocessor, WithRangeConsensusAPingThePreviousOnesOutvoteIsNotRead) {
+  const SensorRig rig = SensorRig::paper_default();
+  const SamplePreprocessor latest(small_config(), rig), agreed(small_config(), rig, true);
+  Observation obs;
+  RangeReadings r;
+  r.range_m = Eigen::Vector4d(0.30, 1.40, kNaN, 3.50);  // ranger 0's latest: a spurious short echo
+  r.age_s = Eigen::Vector4d::Constant(0.05);
+  r.previous_range_m = Eigen::MatrixXd(4, 2);
+  r.previous_range_m << 1.41, 1.42, 1.40, 1.39, kNaN, kNaN, 3.50, 3.51;
+  r.previous_age_s = Eigen::MatrixXd::Constant(4, 2, 0.15);
+  obs.ranges = r;
+  EXPECT_DOUBLE_EQ(latest.measured_ranges(obs)[0], 0.30);
+  const Eigen::VectorXd m = agreed.measured_ranges(obs);
+  EXPECT_DOUBLE_EQ(m[0], 0.5 * (1.41 + 1.42));
+  EXPECT_DOUBLE_EQ(m[1], 1.40);
+  EXPECT_TRUE(std::isnan(m[2]));
+  EXPECT_DOUBLE_EQ(m[3], 3.50);
+  // Malformed previous pings: the latest ones.
+  obs.ranges->previous_range_m.resize(3, 2);
+  EXPECT_DOUBLE_EQ(agreed.measured_ranges(obs)[0], 0.30);
+  // The preprocessing differs, so do the sample caches' keys; off, the key is what it was.
+  EXPECT_NE(SampleCache::key("quick@abc", latest), SampleCache::key("quick@abc", agreed));
+  EXPECT_EQ(latest.preprocessing_id().find("range_consensus"), std::string::npos);
 }
 
 TEST(SampleCache, FileIsReusedByKeyAndRejectedForOtherPreprocessing) {

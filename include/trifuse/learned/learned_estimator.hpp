@@ -64,6 +64,9 @@ struct LearnedEstimatorOptions {
   /// which is every core in vehicle software and `eval.latency_threads` in a bench test worker.
   int inference_threads = 0;
   SensorCheckOptions sensor_checks;
+  /// The OAFM and the range features read each ranger's consensus of its fresh pings
+  /// (trifuse/core/range_consensus.hpp) instead of its latest ping, in training and inference.
+  bool range_consensus = false;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -80,6 +83,8 @@ struct LearnedEstimatorOptions {
     v("preprocess_workers", preprocess_workers, "threads preprocessing the training set (0: every core)");
     v("inference_threads", inference_threads, "LibTorch threads of one estimate (0: the thread's budget)");
     v("sensor_checks", sensor_checks);
+    v("range_consensus", range_consensus,
+      "the heatmap and range features read what most of each ranger's fresh pings agree on, not its latest ping");
   }
 };
 

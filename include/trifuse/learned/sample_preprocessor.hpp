@@ -57,14 +57,17 @@ class SamplePreprocessor {
  public:
   /// Throws ConfigError when the configuration is invalid or does not fit the rig (ranger or
   /// port counts).
-  SamplePreprocessor(const NetworkConfig& cfg, const SensorRig& rig);
+  /// With `range_consensus`, measured_ranges() reads each ranger's consensus of its fresh pings.
+  SamplePreprocessor(const NetworkConfig& cfg, const SensorRig& rig, bool range_consensus = false);
 
   const NetworkConfig& config() const { return cfg_; }
   const SampleLayout& layout() const { return layout_; }
   const PressureWindowSpec& pressure_window() const { return pressure_; }
   const Oafm& oafm() const { return oafm_; }
 
-  /// The observation's ranges in rig order (NaN where none), or all NaN without the modality.
+  /// The observation's ranges in rig order (NaN where none), or all NaN without the modality;
+  /// with range_consensus each ranger's consensus_ranges() reading (its latest ping when the
+  /// previous pings are malformed).
   Eigen::VectorXd measured_ranges(const Observation& obs) const;
   /// The image and pressure parts of `obs` into `out` (sized to the layout). Throws ModelError
   /// naming the missing or malformed part.
@@ -79,6 +82,7 @@ class SamplePreprocessor {
 
  private:
   NetworkConfig cfg_;
+  bool range_consensus_ = false;
   std::string rig_yaml_;
   Oafm oafm_;
   PressureWindowSpec pressure_;
