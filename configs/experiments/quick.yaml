@@ -23,6 +23,7 @@ estimators:
     name: trimodal_net
     model: ../models/trimodal.yaml
     fit_cache_dir: out/cache/fits
+    range_consensus: true       # the heatmap reads each ranger's consensus of its last 3 pings (range_consensus.yaml)
     train:
       epochs: 8
       batch_size: 64
