@@ -87,6 +87,8 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
   p.require(std::isfinite(seed_coarse_step_deg) && seed_coarse_step_deg >= 0 && seed_coarse_step_deg <= 30,
             "seed_coarse_step_deg", "must be in [0, 30] deg (got " + format_number(seed_coarse_step_deg) + ")");
   p.require(starts >= 1 && starts <= 50, "starts", "must be in [1, 50] (got " + std::to_string(starts) + ")");
+  p.require(std::isfinite(heading_temperature) && heading_temperature > 0, "heading_temperature",
+            "must be > 0 (got " + format_number(heading_temperature) + ")");
   p.require(!std::isnan(heading_prune_cost) && heading_prune_cost >= 0, "heading_prune_cost",
             "must be >= 0 (inf: refine every heading) (got " + format_number(heading_prune_cost) + ")");
   return p.take();
@@ -161,7 +163,7 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
   // Posterior over the heading hypotheses (uniform prior); the position is their mixture.
   std::vector<double> w;
   double wsum = 0;
-  for (const auto& f : fits) wsum += w.emplace_back(std::exp(-(f.score - best->score)));
+  for (const auto& f : fits) wsum += w.emplace_back(std::exp(-(f.score - best->score) / options_.heading_temperature));
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (std::size_t k = 0; k < fits.size(); ++k) {
     w[k] /= wsum;

@@ -219,13 +219,14 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
   o.starts = 0;
   o.heading_prune_cost = kNaN;
   o.ping_agreement_m = -1;
+  o.heading_temperature = 0;
   const auto problems = o.validate();
   std::set<std::string> keys;
   for (const auto& p : problems) keys.insert(p.key);
   for (const char* k : {"hull.hull_diameter_m", "heading_hypotheses_deg[1]", "noise.sigma_floor_m", "loss_scale_sigma",
-                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost", "ping_agreement_m"})
+                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost", "ping_agreement_m", "heading_temperature"})
     EXPECT_EQ(keys.count(k), 1u) << k;
-  EXPECT_EQ(problems.size(), 9u);
+  EXPECT_EQ(problems.size(), 10u);
   EXPECT_TRUE(AcousticTrilaterationOptions{}.validate().empty());
   EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
 }

@@ -70,6 +70,10 @@ struct AcousticTrilaterationOptions {
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
   /// A heading whose best seed scores this much worse than the best seed of all is not refined.
   double heading_prune_cost = 15.0;
+  /// Divides the heading hypotheses' score differences before their posterior weights. 1 takes
+  /// the likelihood as modelled, echoes independent; the hull model's errors are shared by a
+  /// pose's echoes, and 2 (docs/estimators.md) tempers the overconfidence that leaves.
+  double heading_temperature = 2.0;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -107,6 +111,8 @@ struct AcousticTrilaterationOptions {
       "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
     v("heading_prune_cost", heading_prune_cost,
       "a heading whose best seed scores this much above the best seed of all is not refined; inf: refine all");
+    v("heading_temperature", heading_temperature,
+      "divides the heading hypotheses' score differences before their posterior weights (1: as modelled)");
   }
 };
 
