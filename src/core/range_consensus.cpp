@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "trifuse/core/config.hpp"
 
@@ -29,19 +30,19 @@ Ping consensus(const std::vector<Ping>& pings, double agreement_m) {
   for (const Ping& p : pings) silent += std::isnan(p.range_m) ? 1 : 0;
   if (2 * silent > n) return {std::numeric_limits<double>::quiet_NaN(), pings.front().age_s};
   // The largest group of echoes within agreement_m of one of them; the earliest centre wins ties.
-  std::vector<Ping> best;
+  const auto agrees = [&](const Ping& p, double centre_m) { return std::abs(p.range_m - centre_m) <= agreement_m; };
+  double centre = 0.0;
+  std::size_t most = 0;
   for (const Ping& c : pings) {
-    if (std::isnan(c.range_m)) continue;
-    std::vector<Ping> group;
-    for (const Ping& p : pings)
-      if (!std::isnan(p.range_m) && std::abs(p.range_m - c.range_m) <= agreement_m) group.push_back(p);
-    if (group.size() > best.size()) best = std::move(group);
+    const auto count = static_cast<std::size_t>(
+        std::count_if(pings.begin(), pings.end(), [&](const Ping& p) { return agrees(p, c.range_m); }));
+    if (count > most) most = count, centre = c.range_m;  // NaN agrees with nothing, itself included
   }
-  if (2 * best.size() <= n) return pings.front();
-  double newest = best.front().age_s;
-  for (const Ping& p : best) newest = std::min(newest, p.age_s);
+  if (2 * most <= n) return pings.front();
+  double newest = std::numeric_limits<double>::infinity();
   std::vector<double> r;
-  for (const Ping& p : best) r.push_back(p.range_m);
+  for (const Ping& p : pings)
+    if (agrees(p, centre)) r.push_back(p.range_m), newest = std::min(newest, p.age_s);
   std::sort(r.begin(), r.end());
   const std::size_t m = r.size() / 2;
   return {r.size() % 2 ? r[m] : 0.5 * (r[m - 1] + r[m]), newest};

@@ -109,7 +109,7 @@ struct BeamConeCost {
 
  private:
   double edge_rad_ = 0.3;
-  double cos_edge_ = std::cos(0.3);
+  double cos_edge_ = std::cos(edge_rad_);
 };
 
 }  // namespace trifuse::geometry

@@ -143,7 +143,8 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
   std::vector<RankedSeeds> ranked;
   double best_seed = std::numeric_limits<double>::infinity();
   for (double h : options_.heading_hypotheses_deg) {
-    best_seed = std::min(best_seed, ranked.emplace_back(rank_seeds(model, cal, ranges, classes, h * kDeg, starts)).best_score());
+    ranked.push_back(rank_seeds(model, cal, ranges, classes, h * kDeg, starts));
+    best_seed = std::min(best_seed, ranked.back().best_score());
   }
   std::vector<HeadingFit> fits;
   std::array<bool, 3> seen = {false, false, false};  // directions whose probability the fits decide
