@@ -20,6 +20,7 @@ AcousticCalibration default_calibration(const AcousticTrilaterationOptions& o, s
   cal.ranger_bias_m.assign(rangers, 0.0);
   cal.aspect_offset_m.assign(static_cast<std::size_t>(std::max(1, o.aspect_bins)), 0.0);
   cal.noise = o.noise;
+  cal.heading_temperature.assign(o.covariance_range_edges_m.size() + 1, o.heading_temperature);
   return cal;
 }
 

@@ -10,6 +10,7 @@
 #include "acoustic_heading_fit.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/softmax_temperature.hpp"
 
 namespace trifuse::geometry {
 
@@ -99,6 +100,14 @@ struct AcousticTrilateration::State {
   AcousticCalibration calibration;
 };
 
+struct AcousticTrilateration::SolveTrace {
+  int target_echoes = 0;
+  double best_range_m = 0.0;  ///< range from the head of the best seed of all headings
+  /// Per heading hypothesis (options' order): the refined fit's score, a pruned heading's best
+  /// seed score (a bound from above), or infinity when it explained fewer than 2 echoes.
+  std::vector<double> heading_scores;
+};
+
 AcousticTrilateration::AcousticTrilateration(std::string name, const SensorRig& rig, AcousticTrilaterationOptions options)
     : name_(std::move(name)), options_(std::move(options)) {
   std::vector<std::string> problems;
@@ -123,9 +132,13 @@ std::size_t AcousticTrilateration::range_band(double range_m) const {
   return std::min(k, state_->calibration.covariance_scale.size() - 1);
 }
 
+double AcousticTrilateration::range_of(const Eigen::Vector2d& xy_m) const {
+  return (xy_m - state_->model.beams().front().origin_world_m.head<2>()).norm();
+}
+
 Estimate AcousticTrilateration::estimate_impl(const Observation& obs) { return solve(obs, nullptr); }
 
-Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes) const {
+Estimate AcousticTrilateration::solve(const Observation& obs, SolveTrace* trace) const {
   const AcousticEchoModel& model = state_->model;
   const AcousticCalibration& cal = state_->calibration;
   RangeReadings readings;
@@ -139,32 +152,40 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
 
   const auto starts = seed_positions(model, ranges, classes);
   // Score every heading's seeds first; refine only the headings whose best seed is within
-  // heading_prune_cost of the best seed of all (the others could not carry posterior weight).
+  // heading_prune_cost temperatures of the best seed of all (the others could not carry
+  // posterior weight). The temperature is the calibrated one at the best seed's range.
   std::vector<RankedSeeds> ranked;
-  double best_seed = std::numeric_limits<double>::infinity();
+  const RankedSeeds* lead = nullptr;
   for (double h : options_.heading_hypotheses_deg) {
     ranked.push_back(rank_seeds(model, cal, ranges, classes, h * kDeg, starts));
-    best_seed = std::min(best_seed, ranked.back().best_score());
   }
+  for (const RankedSeeds& r : ranked)
+    if (!lead || r.best_score() < lead->best_score()) lead = &r;
+  const double best_seed = lead->best_score();
+  const double best_range = std::isfinite(best_seed) ? range_of(lead->seeds[lead->order.front()].second.xy) : 0.0;
+  const double temperature = cal.heading_temperature[std::min(range_band(best_range), cal.heading_temperature.size() - 1)];
   std::vector<HeadingFit> fits;
   std::array<bool, 3> seen = {false, false, false};  // directions whose probability the fits decide
+  if (trace) trace->heading_scores.clear(), trace->best_range_m = best_range;
   for (const RankedSeeds& r : ranked) {
-    const bool pruned = !(r.best_score() <= best_seed + options_.heading_prune_cost);
+    const bool pruned = !(r.best_score() <= best_seed + options_.heading_prune_cost * temperature);
     if (pruned && std::isfinite(r.best_score())) seen[static_cast<std::size_t>(direction_of_heading(r.heading_rad))] = true;
-    if (pruned) continue;
-    HeadingFit f = refine_seeds(model, cal, ranges, classes, r, false);
+    HeadingFit f;
+    if (!pruned) f = refine_seeds(model, cal, ranges, classes, r, false);
+    if (trace)
+      trace->heading_scores.push_back(pruned ? r.best_score() : f.solved ? f.score : std::numeric_limits<double>::infinity());
     if (f.solved) fits.push_back(std::move(f));
   }
   if (fits.empty()) return Estimate::invalid("fewer than 2 echoes fit one leader pose");
   const auto best = std::min_element(fits.begin(), fits.end(), [](const auto& a, const auto& b) { return a.score < b.score; });
-  if (target_echoes) *target_echoes = best->target_echoes;
+  if (trace) trace->target_echoes = best->target_echoes;
   if (best->target_echoes == 2 && best->cone_violations > 0)
     return Estimate::invalid("two beams on the leader and the beam cones contradict the fit");
 
   // Posterior over the heading hypotheses (uniform prior); the position is their mixture.
   std::vector<double> w;
   double wsum = 0;
-  for (const auto& f : fits) wsum += w.emplace_back(std::exp(-(f.score - best->score) / options_.heading_temperature));
+  for (const auto& f : fits) wsum += w.emplace_back(std::exp(-(f.score - best->score) / temperature));
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (std::size_t k = 0; k < fits.size(); ++k) {
     w[k] /= wsum;
@@ -180,8 +201,7 @@ Estimate AcousticTrilateration::solve(const Observation& obs, int* target_echoes
     const Eigen::Vector2d d = fits[k].xy - mean;
     cov += w[k] * (fits[k].covariance_m2 + d * d.transpose());
   }
-  const double range = (mean - model.beams().front().origin_world_m.head<2>()).norm();
-  cov *= best->target_echoes >= 3 ? cal.covariance_scale[range_band(range)] : cal.covariance_scale_two_beams;
+  cov *= best->target_echoes >= 3 ? cal.covariance_scale[range_band(range_of(mean))] : cal.covariance_scale_two_beams;
   cov = 0.5 * (cov + cov.transpose());
   if (!cov.allFinite() || cov.determinant() <= 0 || cov(0, 0) <= 0)
     return Estimate::invalid("the fit's covariance is not positive definite");
@@ -208,32 +228,68 @@ void AcousticTrilateration::fit(const LabelledSource& train) {
   if (!options_.calibrate) return;
   auto state = std::make_shared<State>(*state_);
   state->calibration = calibrate_echoes(state->model, train, state->calibration);
-  state_ = state;  // copies made before fit() keep their calibration
   const std::size_t bands = options_.covariance_range_edges_m.size() + 1;
+  state->calibration.heading_temperature.assign(bands, options_.heading_temperature);
+  state->calibration.heading_decisions.assign(bands, 0);
   state->calibration.covariance_scale.assign(bands, 1.0);
   state->calibration.covariance_scale_two_beams = 1.0;
-  if (options_.calibrate_covariance && state->calibration.echoes_used > 0) {
-    // Squared Mahalanobis errors of the unscaled covariance on the training split.
-    std::vector<std::vector<double>> d3(bands);
-    std::vector<double> d2;
-    train.for_each([&](const Observation& obs, const GroundTruth& truth) {
-      if (!obs.ranges) return;
-      int n = 0;
-      Estimate e;
-      try {
-        e = solve(obs, &n);
-      } catch (const std::exception&) {
-        return;
-      }
-      if (!e.valid) return;
-      const Eigen::Vector2d err = e.position_world_m - Eigen::Vector2d(truth.x_m, truth.y_m);
-      const double m2 = err.dot(e.covariance_m2.inverse() * err);
-      const double range = (e.position_world_m - state->model.beams().front().origin_world_m.head<2>()).norm();
-      (n >= 3 ? d3[range_band(range)] : d2).push_back(m2);
-    });
-    for (std::size_t k = 0; k < bands; ++k) state->calibration.covariance_scale[k] = coverage_scale(d3[k]);
-    state->calibration.covariance_scale_two_beams = coverage_scale(d2);
+  state_ = state;  // copies made before fit() keep their calibration; solve() below reads this one
+  if (state->calibration.echoes_used == 0) return;
+  if (options_.calibrate_heading_temperature) calibrate_heading_temperature(train, *state);
+  if (options_.calibrate_covariance) calibrate_covariance(train, *state);
+}
+
+namespace {
+
+// solve() on a training frame; a frame that throws (broken input) is skipped like an invalid one.
+template <class Solve>
+Estimate solve_training_frame(const Solve& solve) {
+  try {
+    return solve();
+  } catch (const std::exception&) {
+    return Estimate::invalid("training frame skipped");
   }
+}
+
+}  // namespace
+
+void AcousticTrilateration::calibrate_heading_temperature(const LabelledSource& train, State& state) const {
+  // Each valid training estimate whose leader holds one of the hypothesised headings is one
+  // decision: the hypotheses' scores and the true one.
+  const std::size_t bands = state.calibration.heading_temperature.size();
+  std::vector<std::vector<ScoredDecision>> decisions(bands);
+  train.for_each([&](const Observation& obs, const GroundTruth& truth) {
+    const int k = state.model.heading_index(truth.heading_rad);
+    if (!obs.ranges || k < 0) return;
+    SolveTrace trace;
+    if (!solve_training_frame([&] { return solve(obs, &trace); }).valid) return;
+    decisions[range_band(trace.best_range_m)].push_back(ScoredDecision{trace.heading_scores, k});
+  });
+  TemperatureSearch search;
+  search.min_temperature = 0.25;
+  search.max_temperature = 20.0;
+  for (std::size_t b = 0; b < bands; ++b) {
+    state.calibration.heading_temperature[b] = fit_softmax_temperature(decisions[b], options_.heading_temperature, search);
+    state.calibration.heading_decisions[b] = decisions[b].size();
+  }
+}
+
+void AcousticTrilateration::calibrate_covariance(const LabelledSource& train, State& state) const {
+  // Squared Mahalanobis errors of the unscaled covariance on the training split.
+  const std::size_t bands = state.calibration.covariance_scale.size();
+  std::vector<std::vector<double>> d3(bands);
+  std::vector<double> d2;
+  train.for_each([&](const Observation& obs, const GroundTruth& truth) {
+    if (!obs.ranges) return;
+    SolveTrace trace;
+    const Estimate e = solve_training_frame([&] { return solve(obs, &trace); });
+    if (!e.valid) return;
+    const Eigen::Vector2d err = e.position_world_m - Eigen::Vector2d(truth.x_m, truth.y_m);
+    const double m2 = err.dot(e.covariance_m2.inverse() * err);
+    (trace.target_echoes >= 3 ? d3[range_band(range_of(e.position_world_m))] : d2).push_back(m2);
+  });
+  for (std::size_t k = 0; k < bands; ++k) state.calibration.covariance_scale[k] = coverage_scale(d3[k]);
+  state.calibration.covariance_scale_two_beams = coverage_scale(d2);
 }
 
 void register_acoustic_trilateration(EstimatorRegistry& registry) {

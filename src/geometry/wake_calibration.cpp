@@ -11,6 +11,7 @@
 
 #include "wake_fit_state.hpp"
 #include "trifuse/core/coverage.hpp"
+#include "trifuse/core/softmax_temperature.hpp"
 #include "wake_solver.hpp"
 #include "trifuse/geometry/wake_fit.hpp"
 
@@ -153,14 +154,14 @@ struct Detected {
 
 // The softmax temperature that maximizes the likelihood of the true actions.
 double calibrate_temperature(const std::vector<Detected>& det, double fallback) {
-  if (det.size() < 10) return fallback;
-  double best_t = fallback, best_ll = -std::numeric_limits<double>::infinity();
-  for (double lt = std::log(0.05); lt <= std::log(200.0); lt += 0.05) {
-    double ll = 0.0;
-    for (const auto& d : det) ll += std::log(wake::combine(d.fits, std::exp(lt)).prob[d.direction] + 1e-9);
-    if (ll > best_ll) best_ll = ll, best_t = std::exp(lt);
+  std::vector<ScoredDecision> decisions;
+  for (const auto& d : det) {
+    ScoredDecision s;
+    for (const auto& f : d.fits) s.costs.push_back(f.ok ? f.cost : std::numeric_limits<double>::infinity());
+    s.truth = d.direction;
+    decisions.push_back(std::move(s));
   }
-  return best_t;
+  return fit_softmax_temperature(decisions, fallback);
 }
 
 // The factor that puts 95 % of the training truths inside their 95 % ellipse.

@@ -7,6 +7,8 @@
 
 #include <ceres/ceres.h>
 
+#include "trifuse/core/softmax_temperature.hpp"
+
 namespace trifuse::geometry::wake {
 
 namespace {
@@ -225,19 +227,10 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
 
 std::array<double, 3> cost_probabilities(const std::array<double, 3>& costs, const std::array<bool, 3>& ok,
                                          double temperature) {
-  double cmin = std::numeric_limits<double>::infinity();
-  for (int h = 0; h < 3; ++h)
-    if (ok[h]) cmin = std::min(cmin, costs[h]);
-  std::array<double, 3> p = {0.0, 0.0, 0.0};
-  double sum = 0.0;
-  for (int h = 0; h < 3; ++h) {
-    if (!ok[h]) continue;
-    p[h] = std::exp(-(costs[h] - cmin) / temperature);
-    sum += p[h];
-  }
-  if (sum > 0)
-    for (double& v : p) v /= sum;
-  return p;
+  std::vector<double> c(3);
+  for (int h = 0; h < 3; ++h) c[h] = ok[h] ? costs[h] : std::numeric_limits<double>::infinity();
+  const auto p = softmax_of_costs(c, temperature);
+  return {p[0], p[1], p[2]};
 }
 
 WakeSolution combine(const std::array<WakeHypothesisFit, 3>& fits, double temperature) {

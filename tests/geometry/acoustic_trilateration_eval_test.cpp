@@ -149,6 +149,10 @@ void evaluate(const char* title, const SensorRig& rig, const std::vector<Frame>&
   std::printf("\n== %s: train %zu, test %zu; noise %.4f + %.5f r, model error %.4f, cov x%.2f (2 beams), post bias %.4f\n",
               title, train.size(), test.size(), c.noise.sigma_floor_m, c.noise.sigma_per_m, c.noise.model_error_m,
               c.covariance_scale_two_beams, c.post_bias_m);
+  std::printf("   heading temperature per range band:");
+  for (std::size_t b = 0; b < c.heading_temperature.size(); ++b)
+    std::printf(" %.3f (%zu frames)", c.heading_temperature[b], c.heading_decisions[b]);
+  std::printf("\n");
   std::printf("   covariance scale per range band:");
   for (double x : c.covariance_scale) std::printf(" %.2f", x);
   std::printf("\n");

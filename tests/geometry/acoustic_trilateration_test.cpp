@@ -231,6 +231,84 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
   EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
 }
 
+// Training frames of the test's scene: a straight leader on a grid ahead of the head, each
+// range off by a few deterministic millimetres.
+class SceneSource : public LabelledSource {
+ public:
+  explicit SceneSource(const Scene& scene) : scene_(scene) {}
+  std::size_t size() const override { return 5 * 6 * 6; }
+  void for_each(const Visitor& visit) const override {
+    int k = 0;
+    for (double x : {0.9, 0.95, 1.0, 1.05, 1.1})
+      for (double y : {0.8, 1.2, 1.5, 1.8, 2.5, 2.9})
+        for (int frame = 0; frame < 6; ++frame) {
+          Observation obs = scene_.observe(Eigen::Vector2d(x, y));
+          for (Eigen::Index i = 0; i < obs.ranges->range_m.size(); ++i)
+            obs.ranges->range_m[i] += 0.002 * std::sin(1.7 * ++k);
+          obs.source = "x" + std::to_string(x) + "y" + std::to_string(y);
+          visit(obs, GroundTruth{x, y, 0.0, Direction::kStraight});
+        }
+  }
+
+ private:
+  const Scene& scene_;
+};
+
+TEST(AcousticTrilateration, FitCalibratesTheHeadingTemperaturePerRangeBand) {
+  Scene scene;
+  AcousticTrilaterationOptions o;
+  o.heading_temperature = 2.0;
+  AcousticTrilateration est("acoustic", scene.rig, o);
+  const std::size_t bands = o.covariance_range_edges_m.size() + 1;
+  ASSERT_EQ(est.calibration().heading_temperature.size(), bands);
+  for (double t : est.calibration().heading_temperature) EXPECT_EQ(t, 2.0);  // before fit(): the option
+  est.fit(SceneSource(scene));
+  const AcousticCalibration& cal = est.calibration();
+  ASSERT_GT(cal.echoes_used, 0u);
+  ASSERT_EQ(cal.heading_temperature.size(), bands);
+  ASSERT_EQ(cal.heading_decisions.size(), bands);
+  std::size_t fitted = 0;
+  for (std::size_t b = 0; b < bands; ++b) {
+    SCOPED_TRACE("band " + std::to_string(b));
+    if (cal.heading_decisions[b] < 10) {
+      EXPECT_EQ(cal.heading_temperature[b], 2.0);  // too few frames decide: the option stays
+      continue;
+    }
+    ++fitted;
+    // A point of the search's log grid (which 2.0 is not), inside its bounds.
+    EXPECT_NE(cal.heading_temperature[b], 2.0);
+    EXPECT_GE(cal.heading_temperature[b], 0.25 - 1e-12);
+    EXPECT_LE(cal.heading_temperature[b], 20.0 + 1e-9);
+  }
+  EXPECT_GE(fitted, 2u);
+  // Without the calibration the option is kept, whatever the training says.
+  o.calibrate_heading_temperature = false;
+  o.heading_temperature = 3.0;
+  AcousticTrilateration fixed("acoustic", scene.rig, o);
+  fixed.fit(SceneSource(scene));
+  for (double t : fixed.calibration().heading_temperature) EXPECT_EQ(t, 3.0);
+}
+
+TEST(AcousticTrilateration, AHotterHeadingPosteriorIsSofter) {
+  Scene scene;
+  AcousticTrilaterationOptions cold, hot;
+  cold.heading_temperature = 0.5;
+  hot.heading_temperature = 8.0;
+  cold.heading_prune_cost = hot.heading_prune_cost = std::numeric_limits<double>::infinity();
+  AcousticTrilateration a("cold", scene.rig, cold), b("hot", scene.rig, hot);
+  int softer = 0;
+  for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(0.9, 1.5)}) {
+    const Observation obs = scene.observe(truth);
+    const Estimate ea = a.estimate(obs), eb = b.estimate(obs);
+    ASSERT_TRUE(ea.valid && eb.valid) << truth.transpose();
+    const double top_a = *std::max_element(ea.direction_prob.begin(), ea.direction_prob.end());
+    const double top_b = *std::max_element(eb.direction_prob.begin(), eb.direction_prob.end());
+    EXPECT_LE(top_b, top_a + 1e-12) << truth.transpose();
+    softer += top_b < top_a - 1e-6;
+  }
+  EXPECT_GT(softer, 0);
+}
+
 TEST(AcousticTrilateration, RegistryBuildsItFromYamlAndRejectsUnknownKeys) {
   EstimatorRegistry registry;
   register_geometry_estimators(registry);

@@ -68,12 +68,17 @@ struct AcousticTrilaterationOptions {
   int starts = 3;                       ///< distinct starting positions refined per heading hypothesis
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
-  /// A heading whose best seed scores this much worse than the best seed of all is not refined.
-  double heading_prune_cost = 15.0;
+  /// A heading whose best seed scores this many heading temperatures worse than the best seed
+  /// of all is not refined (its posterior weight would be below e^-7.5).
+  double heading_prune_cost = 7.5;
   /// Divides the heading hypotheses' score differences before their posterior weights. 1 takes
   /// the likelihood as modelled, echoes independent; the hull model's errors are shared by a
-  /// pose's echoes, and 2 (docs/estimators.md) tempers the overconfidence that leaves.
+  /// pose's echoes, which leaves it overconfident. fit() replaces it, per range band
+  /// (covariance_range_edges_m), with the temperature that maximizes the likelihood of the
+  /// training leaders' headings (calibrate_heading_temperature); this value is used before
+  /// fit(), without calibration, and in a band where fewer than 10 training frames decide.
   double heading_temperature = 2.0;
+  bool calibrate_heading_temperature = true;  ///< fit() calibrates heading_temperature
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -110,9 +115,11 @@ struct AcousticTrilaterationOptions {
     v("seed_coarse_step_deg", seed_coarse_step_deg,
       "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
     v("heading_prune_cost", heading_prune_cost,
-      "a heading whose best seed scores this much above the best seed of all is not refined; inf: refine all");
+      "a heading whose best seed scores this many heading temperatures above the best seed of all is not refined; inf: refine all");
     v("heading_temperature", heading_temperature,
-      "divides the heading hypotheses' score differences before their posterior weights (1: as modelled)");
+      "divides the heading hypotheses' score differences before their posterior weights (1: as modelled; fit() calibrates it)");
+    v("calibrate_heading_temperature", calibrate_heading_temperature,
+      "fit() sets heading_temperature to the one that maximizes the likelihood of the training headings");
   }
 };
 
@@ -146,6 +153,10 @@ struct AcousticCalibration {
   /// (covariance_range_edges_m), where three or more beams hear the leader.
   std::vector<double> covariance_scale = {1.0};
   double covariance_scale_two_beams = 1.0;  ///< the same where only two beams hear the leader
+  /// The temperature of the heading posterior per range band of the best seed (the bands of
+  /// covariance_scale; the options' heading_temperature until fit() calibrates them).
+  std::vector<double> heading_temperature = {2.0};
+  std::vector<std::size_t> heading_decisions;  ///< per band: training frames its temperature was fitted on
   std::size_t echoes_used = 0;            ///< training echoes the calibration rests on
 };
 
@@ -169,10 +180,17 @@ class AcousticTrilateration : public Estimator {
 
  private:
   struct State;
-  /// estimate_impl(), also reporting how many echoes the chosen fit explains.
-  Estimate solve(const Observation& obs, int* target_echoes) const;
-  /// Index of the covariance-calibration range band of a leader `range_m` from the head.
+  struct SolveTrace;
+  /// estimate_impl(), also reporting (when `trace` is set) how many echoes the chosen fit
+  /// explains and each heading hypothesis' score.
+  Estimate solve(const Observation& obs, SolveTrace* trace) const;
+  /// fit()'s calibrations after the echoes': the heading temperature, then the covariance scales.
+  void calibrate_heading_temperature(const LabelledSource& train, State& state) const;
+  void calibrate_covariance(const LabelledSource& train, State& state) const;
+  /// Index of the calibration range band of a leader `range_m` from the head.
   std::size_t range_band(double range_m) const;
+  /// Horizontal range of a world position from the head (the first ranger's origin).
+  double range_of(const Eigen::Vector2d& xy_m) const;
   std::string name_;
   AcousticTrilaterationOptions options_;
   std::shared_ptr<State> state_;  ///< rig beams, background, calibration (copied on fit)
