@@ -1,9 +1,13 @@
 // Latency of wake_fit's estimate(): a strong straight-ahead wake (detection plus three Ceres
-// hypothesis fits), a one-sided wake, and still water (the detection test alone). Goal: <= 2 ms.
+// hypothesis fits), a one-sided wake, and still water (the detection test alone), and the two
+// wakes again under a calibrated location-mixture prior (a fit per component). Goal: <= 2 ms.
 //   build/bin/wake_fit_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "trifuse/geometry/wake_fit.hpp"
 
@@ -31,8 +35,27 @@ trifuse::Observation window(double left_pa, double right_pa, double centre_pa) {
   return obs;
 }
 
-void run(benchmark::State& state, const trifuse::Observation& obs) {
-  WakeFitEstimator est("wake_fit", WakeFitOptions{}, trifuse::SensorRig::paper_default());
+// The mixture prior a fit() on the quick profile's paper split calibrates: a component per
+// training location whose wake was detected (4 L, 5 S, 4 R), plus each action's broad prior.
+WakeFitOptions with_location_priors() {
+  WakeFitOptions o;
+  const std::vector<std::pair<int, std::array<double, 2>>> at = {
+      {0, {0.4, 0.9}}, {0, {0.6, 0.7}}, {0, {0.6, 0.9}}, {0, {0.8, 0.7}}, {1, {1.0, 0.7}},
+      {1, {1.0, 0.9}}, {1, {1.0, 1.7}}, {1, {1.0, 1.9}}, {1, {0.8, 1.7}}, {2, {1.2, 0.7}},
+      {2, {1.4, 0.7}}, {2, {1.4, 0.9}}, {2, {1.6, 0.9}}};
+  for (const auto& [direction, xy] : at) {
+    trifuse::geometry::WakeLocationPrior lp;
+    lp.direction = direction;
+    lp.position.mean_m = xy;
+    lp.position.sd_m = {o.location_prior_floor_m, o.location_prior_floor_m};
+    lp.weight = direction == 1 ? 0.2 : 0.25;
+    o.location_priors.push_back(lp);
+  }
+  return o;
+}
+
+void run(benchmark::State& state, const trifuse::Observation& obs, WakeFitOptions options = {}) {
+  WakeFitEstimator est("wake_fit", std::move(options), trifuse::SensorRig::paper_default());
   int valid = 0;
   for (auto _ : state) {
     const auto e = est.estimate(obs);
@@ -45,10 +68,18 @@ void run(benchmark::State& state, const trifuse::Observation& obs) {
 void BM_WakeFitStraightWake(benchmark::State& state) { run(state, window(70.0, 70.0, 30.0)); }
 void BM_WakeFitOneSidedWake(benchmark::State& state) { run(state, window(2.0, 6.0, 11.0)); }
 void BM_WakeFitStillWater(benchmark::State& state) { run(state, window(0.0, 0.0, 0.0)); }
+void BM_WakeFitStraightWakeLocationPriors(benchmark::State& state) {
+  run(state, window(70.0, 70.0, 30.0), with_location_priors());
+}
+void BM_WakeFitOneSidedWakeLocationPriors(benchmark::State& state) {
+  run(state, window(2.0, 6.0, 11.0), with_location_priors());
+}
 
 BENCHMARK(BM_WakeFitStraightWake)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WakeFitOneSidedWake)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WakeFitStillWater)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WakeFitStraightWakeLocationPriors)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WakeFitOneSidedWakeLocationPriors)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -201,6 +202,39 @@ void calibrate_priors(const std::vector<TrainingWindow>& windows, const std::vec
   }
 }
 
+// One mixture component per (action, training location) whose wake was detected in at least 3
+// windows: the location's mean (and spread, floored), weighted by its share of the action's.
+void calibrate_location_priors(const std::vector<TrainingWindow>& windows, const std::vector<bool>& detected,
+                               WakeFitOptions& o) {
+  o.location_priors.clear();
+  if (!o.location_mixture) return;
+  std::map<std::tuple<int, long, long>, std::vector<Eigen::Vector2d>> at;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    if (!detected[i]) continue;
+    const Eigen::Vector2d p = windows[i].pose.head<2>();
+    at[{windows[i].direction, std::lround(p.x() / 0.01), std::lround(p.y() / 0.01)}].push_back(p);
+  }
+  std::array<double, 3> total = {0.0, 0.0, 0.0};
+  for (const auto& [key, points] : at)
+    if (points.size() >= 3) total[static_cast<std::size_t>(std::get<0>(key))] += static_cast<double>(points.size());
+  const double floor2 = o.location_prior_floor_m * o.location_prior_floor_m;
+  for (const auto& [key, points] : at) {
+    if (points.size() < 3) continue;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& q : points) mean += q;
+    mean /= static_cast<double>(points.size());
+    Eigen::Vector2d var = Eigen::Vector2d::Zero();
+    for (const auto& q : points) var += (q - mean).cwiseAbs2();
+    var /= static_cast<double>(points.size());
+    WakeLocationPrior lp;
+    lp.direction = std::get<0>(key);
+    lp.position.mean_m = {mean.x(), mean.y()};
+    lp.position.sd_m = {std::sqrt(var.x() + floor2), std::sqrt(var.y() + floor2)};
+    lp.weight = static_cast<double>(points.size()) / total[static_cast<std::size_t>(lp.direction)];
+    o.location_priors.push_back(lp);
+  }
+}
+
 }  // namespace
 
 void WakeFitEstimator::fit(const LabelledSource& train) {
@@ -224,6 +258,7 @@ void WakeFitEstimator::fit(const LabelledSource& train) {
   std::vector<bool> detected;
   for (const auto& w : windows) detected.push_back(wake::detection_statistic(w.features, o.noise) >= threshold);
   calibrate_priors(windows, detected, o);
+  calibrate_location_priors(windows, detected, o);
   std::vector<Detected> det;
   for (std::size_t i = 0; i < windows.size(); ++i) {
     if (!detected[i]) continue;

@@ -62,8 +62,23 @@ std::vector<Problem> WakePositionPrior::validate() const {
   return p.take();
 }
 
+std::vector<Problem> WakeLocationPrior::validate() const {
+  Problems p;
+  p.require(direction >= 0 && direction <= 2, "direction", "must be 0 (L), 1 (S) or 2 (R) (got " + std::to_string(direction) + ")");
+  p.nested("position", position.validate());
+  p.require(std::isfinite(weight) && weight > 0 && weight <= 1, "weight", "must be in (0, 1] (got " + format_number(weight) + ")");
+  return p.take();
+}
+
 std::vector<Problem> WakeFitOptions::validate() const {
   Problems p;
+  for (std::size_t i = 0; i < location_priors.size(); ++i)
+    p.nested("location_priors[" + std::to_string(i) + "]", location_priors[i].validate());
+  positive(p, location_prior_floor_m, "location_prior_floor_m");
+  p.require(std::isfinite(novel_location_weight) && novel_location_weight >= 0 && novel_location_weight < 1,
+            "novel_location_weight", "must be in [0, 1) (got " + format_number(novel_location_weight) + ")");
+  p.require(!std::isnan(component_prune_cost) && component_prune_cost >= 0, "component_prune_cost",
+            "must be >= 0 (inf: refine every component) (got " + format_number(component_prune_cost) + ")");
   p.nested("prior_left", prior_left.validate());
   p.nested("prior_straight", prior_straight.validate());
   p.nested("prior_right", prior_right.validate());

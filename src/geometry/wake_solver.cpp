@@ -109,13 +109,14 @@ struct Start {
 // Leader positions whose jets pass near the head: for each range y and each pushing thruster,
 // the x that puts that jet's axis through the head, and a few offsets around it.
 std::vector<Start> coarse_starts(const PortGeometry& g, const JetSet& jets, const FrameData& f, const double* c,
-                                 double heading, const PositionPrior& prior, const WakeFitOptions& o) {
+                                 double heading, const PositionPrior& prior, const WakeFitOptions& o,
+                                 double y_lo, double y_hi) {
   Eigen::Vector3d head = Eigen::Vector3d::Zero();
   for (const auto& q : g.position_world_m) head += q;
   head /= static_cast<double>(g.size());
   const double ch = std::cos(heading), sh = std::sin(heading), tn = std::tan(heading);
   std::vector<Start> starts;
-  for (double y = o.search_y_m[0]; y <= o.search_y_m[1] + 1e-9; y += (y < 1.2 ? 0.05 : 0.1)) {
+  for (double y = y_lo; y <= y_hi + 1e-9; y += (y < 1.2 ? 0.05 : 0.1)) {
     for (int side : {-1, 1}) {
       if ((side < 0 && !jets.left) || (side > 0 && !jets.right)) continue;
       const double ty = y + side * g.half_spacing_m * sh;
@@ -181,15 +182,26 @@ ceres::Solver::Options solver_options(const WakeFitOptions& o) {
   return s;
 }
 
-}  // namespace
+// One hypothesis under one Gaussian position prior; the cost carries the prior's normalisation.
+// The coarse starts of one hypothesis under one Gaussian position prior (their costs include the prior's).
+std::vector<Start> starts_with_prior(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                                     const WakePositionPrior& position, const WakeFitOptions& o) {
+  // Ranges beyond 4 SD of the prior would not win: a narrow (location) prior searches only near it.
+  const double y_lo = std::max(o.search_y_m[0], position.mean_m[1] - 4.0 * position.sd_m[1]);
+  const double y_hi = std::min(o.search_y_m[1], position.mean_m[1] + 4.0 * position.sd_m[1]);
+  return coarse_starts(g, jets_for(direction), f, c, hypothesis_heading_rad(direction, o), position_prior(position), o,
+                       y_lo, y_hi);
+}
 
-WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, const double* c, int direction,
-                                 const WakeFitOptions& o) {
+// One hypothesis under one Gaussian position prior, refined from `starts`, without the
+// covariance; the cost carries the prior's normalisation. ok when a start converged.
+WakeHypothesisFit solve_with_prior(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                                   const WakePositionPrior& position, const WakeFitOptions& o,
+                                   const std::vector<Start>& starts) {
   WakeHypothesisFit out;
   const JetSet jets = jets_for(direction);
   const double heading = hypothesis_heading_rad(direction, o);
-  const PositionPrior prior = position_prior(o.prior(direction));
-  const auto starts = coarse_starts(g, jets, f, c, heading, prior, o);
+  const PositionPrior prior = position_prior(position);
   std::array<double, kPoseCount> best_pose{};
   double best_cost = std::numeric_limits<double>::infinity();
   for (const auto& s : starts) {
@@ -205,8 +217,20 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
     }
   }
   if (!std::isfinite(best_cost)) return out;
-  // Covariance at the best optimum, from the same cost.
-  std::array<double, kPoseCount> p = best_pose;
+  out.ok = true;
+  out.cost = best_cost + prior_log_norm(position);
+  out.pose = best_pose;
+  return out;
+}
+
+// The covariance of a solved fit at its optimum, from the same cost; false (and the fit not ok)
+// when it cannot be computed.
+bool add_covariance(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                    const WakePositionPrior& position, const WakeFitOptions& o, WakeHypothesisFit& fit) {
+  const JetSet jets = jets_for(direction);
+  const double heading = hypothesis_heading_rad(direction, o);
+  const PositionPrior prior = position_prior(position);
+  std::array<double, kPoseCount> p = fit.pose;
   ceres::Problem::Options po;
   ceres::Problem problem(po);
   add_blocks(problem, g, jets, f, c, heading, prior, o, p.data());
@@ -215,13 +239,93 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
   co.num_threads = 1;
   ceres::Covariance covariance(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
-  if (!covariance.Compute(blocks, &problem)) return out;
   Eigen::Matrix<double, kPoseCount, kPoseCount, Eigen::RowMajor> cov;
-  if (!covariance.GetCovarianceBlock(p.data(), p.data(), cov.data())) return out;
-  out.ok = cov.allFinite();
-  out.cost = best_cost + prior_log_norm(o.prior(direction));
-  out.pose = best_pose;
-  out.covariance_m2 = cov.topLeftCorner<2, 2>();
+  fit.ok = covariance.Compute(blocks, &problem) && covariance.GetCovarianceBlock(p.data(), p.data(), cov.data()) &&
+           cov.allFinite();
+  if (fit.ok) fit.covariance_m2 = cov.topLeftCorner<2, 2>();
+  return fit.ok;
+}
+
+WakeHypothesisFit fit_with_prior(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                                 const WakePositionPrior& position, const WakeFitOptions& o) {
+  WakeHypothesisFit fit = solve_with_prior(g, f, c, direction, position, o, starts_with_prior(g, f, c, direction, position, o));
+  if (fit.ok) add_covariance(g, f, c, direction, position, o, fit);
+  return fit;
+}
+
+// Moment-matched mixture of fits' (x, y) under weights `w` (summing to 1).
+void mix_positions(const std::vector<WakeHypothesisFit>& fits, const std::vector<double>& w, Eigen::Vector2d& mean,
+                   Eigen::Matrix2d& cov) {
+  mean.setZero();
+  cov.setZero();
+  for (std::size_t k = 0; k < fits.size(); ++k)
+    if (w[k] > 0) mean += w[k] * Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]);
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    if (w[k] <= 0) continue;
+    const Eigen::Vector2d d = Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]) - mean;
+    cov += w[k] * (fits[k].covariance_m2 + d * d.transpose());
+  }
+}
+
+}  // namespace
+
+WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                                 const WakeFitOptions& o) {
+  std::vector<const WakeLocationPrior*> components;
+  for (const auto& lp : o.location_priors)
+    if (lp.direction == direction) components.push_back(&lp);
+  if (components.empty()) return fit_with_prior(g, f, c, direction, o.prior(direction), o);
+  // The mixture prior: one fit per component; the hypothesis' cost is -log of the evidence
+  // summed over the components (each weighted), its position their posterior mixture. Only the
+  // components that carry weight get a covariance.
+  std::vector<const WakePositionPrior*> priors;
+  std::vector<double> weights;
+  for (const WakeLocationPrior* lp : components) {
+    priors.push_back(&lp->position);
+    weights.push_back((1.0 - o.novel_location_weight) * lp->weight);
+  }
+  if (o.novel_location_weight > 0) priors.push_back(&o.prior(direction)), weights.push_back(o.novel_location_weight);
+  // A component whose best coarse start scores more than component_prune_cost above the best
+  // coarse start of all is not refined (its weight would be below e^-cost unless Ceres gained more).
+  std::vector<std::vector<Start>> starts;
+  double best_start = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < priors.size(); ++k) {
+    starts.push_back(starts_with_prior(g, f, c, direction, *priors[k], o));
+    if (!starts.back().empty())
+      best_start = std::min(best_start, starts.back().front().cost + prior_log_norm(*priors[k]) - std::log(weights[k]));
+  }
+  std::vector<WakeHypothesisFit> fits(priors.size());
+  std::vector<double> costs(priors.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < priors.size(); ++k) {
+    if (starts[k].empty() ||
+        starts[k].front().cost + prior_log_norm(*priors[k]) - std::log(weights[k]) > best_start + o.component_prune_cost)
+      continue;
+    fits[k] = solve_with_prior(g, f, c, direction, *priors[k], o, starts[k]);
+    if (fits[k].ok) costs[k] = fits[k].cost - std::log(weights[k]);
+  }
+  WakeHypothesisFit out;
+  const auto finite_min = [&] { return *std::min_element(costs.begin(), costs.end()); };
+  if (!std::isfinite(finite_min())) return out;
+  double evidence = 0.0;
+  const double c0 = finite_min();
+  for (double ck : costs)
+    if (std::isfinite(ck)) evidence += std::exp(-(ck - c0));
+  out.cost = c0 - std::log(evidence);
+  std::vector<double> w = softmax_of_costs(costs, 1.0);
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    if (w[k] < 1e-4) w[k] = 0.0;
+    else if (!add_covariance(g, f, c, direction, *priors[k], o, fits[k])) w[k] = 0.0;
+  }
+  double sum = 0.0;
+  for (double v : w) sum += v;
+  if (!(sum > 0)) return out;
+  for (double& v : w) v /= sum;
+  out.ok = true;
+  out.pose = fits[static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin())].pose;
+  Eigen::Vector2d mean;
+  mix_positions(fits, w, mean, out.covariance_m2);
+  out.pose[0] = mean.x();
+  out.pose[1] = mean.y();
   return out;
 }
 

@@ -2,6 +2,7 @@
 // made here from a simple jet model of the test's own; broken inputs; options validation.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -360,6 +361,70 @@ TEST(WakeFit, FitCalibratesOnATrainingSplit) {
   EXPECT_LT((e.position_world_m - Eigen::Vector2d(1.0, 0.8)).norm(), 0.1);
 }
 
+TEST(WakeFit, FitCalibratesAMixtureComponentPerTrainingLocation) {
+  const SensorRig rig = SensorRig::paper_default();
+  WakeFitOptions o;
+  o.calibration_stride = 1;
+  WakeFitEstimator est("wake_fit", o, rig);
+  est.fit(SyntheticSource(rig));
+  const auto& c = est.calibrated();
+  ASSERT_FALSE(c.location_priors.empty());
+  std::array<double, 3> weight = {0.0, 0.0, 0.0};
+  for (const auto& lp : c.location_priors) {
+    ASSERT_TRUE(lp.direction >= 0 && lp.direction <= 2);
+    weight[static_cast<std::size_t>(lp.direction)] += lp.weight;
+    // At one of the training locations; a static leader has no spread: the floor is the SD.
+    const double x = lp.position.mean_m[0], y = lp.position.mean_m[1];
+    EXPECT_TRUE(std::abs(x - 0.8) < 1e-9 || std::abs(x - 1.0) < 1e-9 || std::abs(x - 1.2) < 1e-9) << x;
+    EXPECT_TRUE(std::abs(y - 0.7) < 1e-9 || std::abs(y - 0.9) < 1e-9 || std::abs(y - 1.7) < 1e-9) << y;
+    EXPECT_NEAR(lp.position.sd_m[0], o.location_prior_floor_m, 1e-12);
+    EXPECT_NEAR(lp.position.sd_m[1], o.location_prior_floor_m, 1e-12);
+  }
+  for (double w : weight) EXPECT_TRUE(w == 0.0 || std::abs(w - 1.0) < 1e-12) << w;
+  // Without the mixture, fit() leaves none (and the single priors do the work).
+  o.location_mixture = false;
+  WakeFitEstimator single("wake_fit", o, rig);
+  single.fit(SyntheticSource(rig));
+  EXPECT_TRUE(single.calibrated().location_priors.empty());
+}
+
+TEST(WakeFit, ALocationMixtureSumsTheEvidenceOfItsComponents) {
+  const SensorRig rig = SensorRig::paper_default();
+  const TestLeader leader{1.0, 0.75, true, true};
+  const PressureWindow window = *observation(synthetic_window(rig, &leader, 9)).pressure;
+  WakePositionPrior at_truth, far;
+  at_truth.mean_m = {1.0, 0.75};
+  far.mean_m = {1.0, 2.1};
+  at_truth.sd_m = far.sd_m = {0.05, 0.05};
+  WakeFitOptions single = matched_options();
+  single.prior_straight = at_truth;
+  const WakeHypothesisFit ref = WakeFitEstimator("wf", single, rig).fit_hypothesis(window, 1);
+  ASSERT_TRUE(ref.ok);
+  const auto fit_with = [&](std::vector<WakeLocationPrior> components) {
+    WakeFitOptions o = matched_options();
+    o.novel_location_weight = 0.0;
+    o.location_priors = std::move(components);
+    return WakeFitEstimator("wf", o, rig).fit_hypothesis(window, 1);
+  };
+  // One component of weight 1, or the same one twice at half weight each: the single prior.
+  for (const auto& components : {std::vector<WakeLocationPrior>{{1, at_truth, 1.0}},
+                                 std::vector<WakeLocationPrior>{{1, at_truth, 0.5}, {1, at_truth, 0.5}}}) {
+    const WakeHypothesisFit m = fit_with(components);
+    ASSERT_TRUE(m.ok);
+    EXPECT_NEAR(m.cost, ref.cost, 1e-9);
+    EXPECT_NEAR(m.pose[0], ref.pose[0], 1e-9);
+    EXPECT_NEAR(m.pose[1], ref.pose[1], 1e-9);
+    EXPECT_NEAR((m.covariance_m2 - ref.covariance_m2).norm(), 0.0, 1e-9);
+  }
+  // Half the weight on a location that explains nothing costs log 2; another action's
+  // components take no part.
+  const WakeHypothesisFit half = fit_with({{1, at_truth, 0.5}, {1, far, 0.5}, {0, far, 1.0}});
+  ASSERT_TRUE(half.ok);
+  EXPECT_NEAR(half.cost, ref.cost + std::log(2.0), 1e-6);
+  EXPECT_NEAR(half.pose[0], ref.pose[0], 1e-6);
+  EXPECT_NEAR(half.pose[1], ref.pose[1], 1e-6);
+}
+
 // ---------------------------------------------------------------- options
 
 TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
@@ -372,13 +437,18 @@ TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
   o.detection_false_alarm = 0.9;
   o.prior_left.sd_m = {0.0, 1.0};
   o.jet_calibration_range_m = 0.0;
+  o.location_priors.push_back(WakeLocationPrior{3, WakePositionPrior{}, 0.0});
+  o.novel_location_weight = 1.0;
+  o.component_prune_cost = std::nan("");
   const auto problems = o.validate();
   std::vector<std::string> keys;
   for (const auto& p : problems) keys.push_back(p.key);
   for (const char* k : {"jet.spread_rate", "noise.still_fluct_pa", "thruster_spacing_m", "search_x_m", "min_samples",
-                        "detection_false_alarm", "prior_left.sd_m", "jet_calibration_range_m"})
+                        "detection_false_alarm", "prior_left.sd_m", "jet_calibration_range_m",
+                        "location_priors[0].direction", "location_priors[0].weight", "novel_location_weight",
+                        "component_prune_cost"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-  EXPECT_EQ(problems.size(), 8u);
+  EXPECT_EQ(problems.size(), 12u);
   EXPECT_TRUE(WakeFitOptions{}.validate().empty());
 }
 

@@ -78,6 +78,23 @@ struct WakePositionPrior {
   }
 };
 
+/// One component of a hypothesis' location prior: where training leaders of one action stood
+/// when their wake was detected. fit() makes one per training location; its weight is that
+/// location's share of the action's detected windows.
+struct WakeLocationPrior {
+  int direction = 1;  ///< 0 L, 1 S, 2 R
+  WakePositionPrior position;
+  double weight = 1.0;
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("direction", direction, "the action: 0 L, 1 S, 2 R");
+    v("position", position, "Gaussian prior on the leader's world (x, y) [m]");
+    v("weight", weight, "the component's weight within its action");
+  }
+};
+
 /// Options of wake_fit. The constants and the noise are starting values that fit() replaces
 /// with calibrated ones (unless `calibrate` is false).
 struct WakeFitOptions {
@@ -90,6 +107,18 @@ struct WakeFitOptions {
   double thrust_prior_sd = 0.3;       ///< SD of the log thrust scale about 0
   WakePositionPrior prior_left, prior_straight, prior_right;  ///< position priors per hypothesis
   double position_prior_floor_m = 0.1;  ///< fit() never makes a prior SD narrower than this
+  /// fit() gives each hypothesis a mixture prior over the training locations where its wake was
+  /// detected (location_priors) instead of one Gaussian over all of them. Where test leaders
+  /// stand where training leaders stood (the paper protocol), the jet's crossing of the array
+  /// then tells L from R; elsewhere the components are where the leader may be, not a constraint.
+  bool location_mixture = true;
+  double location_prior_floor_m = 0.05;  ///< smallest SD of a location component [m]
+  std::vector<WakeLocationPrior> location_priors;  ///< calibrated by fit(); none: the single priors
+  /// The mixture's weight on the hypothesis' single broad prior: a leader where no training
+  /// leader stood (0: only the training locations).
+  double novel_location_weight = 0.5;
+  /// A mixture component whose coarse search ends this far above the best component's is not refined.
+  double component_prune_cost = 20.0;
   std::array<double, 2> search_x_m = {0.2, 1.8};  ///< where the leader may be (world x)
   std::array<double, 2> search_y_m = {0.6, 2.2};  ///< and world y (beyond the head)
   int min_samples = 16;               ///< shortest usable window
@@ -133,6 +162,12 @@ struct WakeFitOptions {
     v("prior_straight", prior_straight, "position prior under S (calibrated)");
     v("prior_right", prior_right, "position prior under R (calibrated)");
     v("position_prior_floor_m", position_prior_floor_m, "smallest calibrated prior SD [m]");
+    v("location_mixture", location_mixture, "fit() gives each hypothesis a mixture prior over its training locations");
+    v("location_prior_floor_m", location_prior_floor_m, "smallest SD of a location component [m]");
+    v("location_priors", location_priors, "the mixture components (calibrated); none: the single priors");
+    v("novel_location_weight", novel_location_weight, "the mixture's weight on the single broad prior (a new location)");
+    v("component_prune_cost", component_prune_cost,
+      "a mixture component whose coarse search ends this far above the best one's is not refined; inf: refine all");
     v("search_x_m", search_x_m, "world x range the leader may occupy [m]");
     v("search_y_m", search_y_m, "world y range the leader may occupy [m]");
     v("min_samples", min_samples, "shortest usable pressure window [samples]");
