@@ -53,18 +53,18 @@ void BM_EstimateFarOneHeading(benchmark::State& s) {
   run(s, o, 1.1, 2.9);
 }
 
-}  // namespace
-
-BENCHMARK(BM_EstimateNear)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EstimateFar)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EstimateFarOneHeading)->Unit(benchmark::kMicrosecond);
-BENCHMARK_MAIN();
-namespace {
+// Cheaper sweeps far away: (starts per heading, seed step in degrees).
 void BM_EstimateFarCheap(benchmark::State& s) {
   AcousticTrilaterationOptions o;
   o.starts = static_cast<int>(s.range(0));
   o.seed_step_deg = static_cast<double>(s.range(1));
   run(s, o, 1.1, 2.9);
 }
+
 }  // namespace
+
+BENCHMARK(BM_EstimateNear)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EstimateFar)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EstimateFarOneHeading)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateFarCheap)->Args({1, 1})->Args({3, 3})->Args({1, 3})->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();

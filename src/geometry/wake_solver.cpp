@@ -253,14 +253,15 @@ WakeHypothesisFit fit_with_prior(const PortGeometry& g, const FrameData& f, cons
   return fit;
 }
 
-// Moment-matched mixture of fits' (x, y) under weights `w` (summing to 1).
-void mix_positions(const std::vector<WakeHypothesisFit>& fits, const std::vector<double>& w, Eigen::Vector2d& mean,
+// Moment-matched mixture of `n` fits' (x, y) under weights `w` (summing to 1; a fit of weight 0
+// takes no part).
+void mix_positions(const WakeHypothesisFit* fits, const double* w, std::size_t n, Eigen::Vector2d& mean,
                    Eigen::Matrix2d& cov) {
   mean.setZero();
   cov.setZero();
-  for (std::size_t k = 0; k < fits.size(); ++k)
+  for (std::size_t k = 0; k < n; ++k)
     if (w[k] > 0) mean += w[k] * Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]);
-  for (std::size_t k = 0; k < fits.size(); ++k) {
+  for (std::size_t k = 0; k < n; ++k) {
     if (w[k] <= 0) continue;
     const Eigen::Vector2d d = Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]) - mean;
     cov += w[k] * (fits[k].covariance_m2 + d * d.transpose());
@@ -323,7 +324,7 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
   out.ok = true;
   out.pose = fits[static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin())].pose;
   Eigen::Vector2d mean;
-  mix_positions(fits, w, mean, out.covariance_m2);
+  mix_positions(fits.data(), w.data(), fits.size(), mean, out.covariance_m2);
   out.pose[0] = mean.x();
   out.pose[1] = mean.y();
   return out;
@@ -349,13 +350,7 @@ WakeSolution combine(const std::array<WakeHypothesisFit, 3>& fits, double temper
   if (!ok[0] && !ok[1] && !ok[2]) return s;
   s.prob = cost_probabilities(costs, ok, temperature);
   s.best = static_cast<int>(std::max_element(s.prob.begin(), s.prob.end()) - s.prob.begin());
-  for (int h = 0; h < 3; ++h)
-    if (ok[h]) s.mean_m += s.prob[h] * Eigen::Vector2d(fits[h].pose[0], fits[h].pose[1]);
-  for (int h = 0; h < 3; ++h) {
-    if (!ok[h]) continue;
-    const Eigen::Vector2d d = Eigen::Vector2d(fits[h].pose[0], fits[h].pose[1]) - s.mean_m;
-    s.covariance_m2 += s.prob[h] * (fits[h].covariance_m2 + d * d.transpose());
-  }
+  mix_positions(fits.data(), s.prob.data(), fits.size(), s.mean_m, s.covariance_m2);  // prob is 0 where !ok
   return s;
 }
 
