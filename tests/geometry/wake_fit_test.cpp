@@ -463,6 +463,19 @@ TEST(WakeFitOptions, RegistryBuildsItAndRejectsUnknownKeys) {
   EXPECT_THROW(registry.create(config::load_string("{type: wake_fit, temprature: 2.0}", "t"), rig, "t"), ConfigError);
   EXPECT_THROW(registry.create(config::load_string("{type: wake_fit, min_samples: 0, temperature: -1}", "t"), rig, "t"),
                ConfigError);
+  // A mixture prior written by hand (or saved from a fit) reads back; a bad component is named.
+  const char* mixture =
+      "{type: wake_fit, calibrate: false, location_priors: [{direction: 0, position: {mean_m: [0.8, 0.7], "
+      "sd_m: [0.05, 0.05]}, weight: 1.0}]}";
+  EXPECT_NE(registry.create(config::load_string(mixture, "t"), rig, "t"), nullptr);
+  try {
+    registry.create(config::load_string("{type: wake_fit, location_priors: [{direction: 5, weight: 2}]}", "t"), rig, "t");
+    ADD_FAILURE() << "a bad component was accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("location_priors[0].direction"), std::string::npos) << what;
+    EXPECT_NE(what.find("location_priors[0].weight"), std::string::npos) << what;
+  }
 }
 
 }  // namespace
