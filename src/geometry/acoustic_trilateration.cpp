@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "acoustic_calibration.hpp"
 #include "acoustic_echo_model.hpp"
@@ -22,6 +23,33 @@ Direction direction_of_heading(double heading_rad) {
   if (heading_rad > 10 * kDeg) return Direction::kLeft;
   if (heading_rad < -10 * kDeg) return Direction::kRight;
   return Direction::kStraight;
+}
+
+// The heading hypotheses' posterior (uniform prior, scores over `temperature`; weights below
+// 1e-4 dropped) and the position mixture's mean and covariance, before the calibrated scale.
+struct HeadingMixture {
+  std::vector<double> weight;  ///< per fit
+  Eigen::Vector2d mean_m = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
+};
+
+// Computes the covariance of each fit that carries weight; none when one is rank-deficient.
+std::optional<HeadingMixture> mix_headings(const AcousticEchoModel& model, std::vector<HeadingFit>& fits,
+                                           double best_score, double temperature) {
+  HeadingMixture m;
+  double wsum = 0;
+  for (const auto& f : fits) wsum += m.weight.emplace_back(std::exp(-(f.score - best_score) / temperature));
+  for (double& w : m.weight) w = w / wsum < 1e-4 ? 0.0 : w / wsum;
+  wsum = 0;
+  for (double w : m.weight) wsum += w;
+  for (std::size_t k = 0; k < fits.size(); ++k) m.mean_m += (m.weight[k] /= wsum) * fits[k].xy;
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    if (m.weight[k] == 0.0) continue;
+    if (!heading_fit_covariance(model, fits[k])) return std::nullopt;
+    const Eigen::Vector2d d = fits[k].xy - m.mean_m;
+    m.covariance_m2 += m.weight[k] * (fits[k].covariance_m2 + d * d.transpose());
+  }
+  return m;
 }
 
 }  // namespace
@@ -155,12 +183,10 @@ Estimate AcousticTrilateration::solve(const Observation& obs, SolveTrace* trace)
   // heading_prune_cost temperatures of the best seed of all (the others could not carry
   // posterior weight). The temperature is the calibrated one at the best seed's range.
   std::vector<RankedSeeds> ranked;
-  const RankedSeeds* lead = nullptr;
-  for (double h : options_.heading_hypotheses_deg) {
-    ranked.push_back(rank_seeds(model, cal, ranges, classes, h * kDeg, starts));
-  }
-  for (const RankedSeeds& r : ranked)
-    if (!lead || r.best_score() < lead->best_score()) lead = &r;
+  for (double h : options_.heading_hypotheses_deg) ranked.push_back(rank_seeds(model, cal, ranges, classes, h * kDeg, starts));
+  const RankedSeeds* lead = &*std::min_element(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+    return a.best_score() < b.best_score();
+  });
   const double best_seed = lead->best_score();
   const double best_range = std::isfinite(best_seed) ? range_of(lead->seeds[lead->order.front()].second.xy) : 0.0;
   const double temperature = cal.heading_temperature[std::min(range_band(best_range), cal.heading_temperature.size() - 1)];
@@ -182,25 +208,11 @@ Estimate AcousticTrilateration::solve(const Observation& obs, SolveTrace* trace)
   if (best->target_echoes == 2 && best->cone_violations > 0)
     return Estimate::invalid("two beams on the leader and the beam cones contradict the fit");
 
-  // Posterior over the heading hypotheses (uniform prior); the position is their mixture.
-  std::vector<double> w;
-  double wsum = 0;
-  for (const auto& f : fits) wsum += w.emplace_back(std::exp(-(f.score - best->score) / temperature));
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (std::size_t k = 0; k < fits.size(); ++k) {
-    w[k] /= wsum;
-    if (w[k] < 1e-4) w[k] = 0.0;
-  }
-  wsum = 0;
-  for (double x : w) wsum += x;
-  for (std::size_t k = 0; k < fits.size(); ++k) mean += (w[k] /= wsum) * fits[k].xy;
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (std::size_t k = 0; k < fits.size(); ++k) {
-    if (w[k] == 0.0) continue;
-    if (!heading_fit_covariance(model, fits[k])) return Estimate::invalid("the fit's covariance is rank-deficient");
-    const Eigen::Vector2d d = fits[k].xy - mean;
-    cov += w[k] * (fits[k].covariance_m2 + d * d.transpose());
-  }
+  const auto mixture = mix_headings(model, fits, best->score, temperature);
+  if (!mixture) return Estimate::invalid("the fit's covariance is rank-deficient");
+  const std::vector<double>& w = mixture->weight;
+  const Eigen::Vector2d& mean = mixture->mean_m;
+  Eigen::Matrix2d cov = mixture->covariance_m2;
   cov *= best->target_echoes >= 3 ? cal.covariance_scale[range_band(range_of(mean))] : cal.covariance_scale_two_beams;
   cov = 0.5 * (cov + cov.transpose());
   if (!cov.allFinite() || cov.determinant() <= 0 || cov(0, 0) <= 0)
