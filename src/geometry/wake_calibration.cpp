@@ -202,37 +202,78 @@ void calibrate_priors(const std::vector<TrainingWindow>& windows, const std::vec
   }
 }
 
+// The median, per port, of what a location's windows read beyond the jet model at the truth's pose.
+void location_offsets(const wake::PortGeometry& g, const std::vector<const TrainingWindow*>& at, const double* c,
+                      double still_fluct_pa, WakeLocationPrior& lp) {
+  const std::size_t n = g.size();
+  std::vector<std::vector<double>> mean_resid(n), fluct_resid(n);
+  std::vector<double> mean(n), var(n);
+  for (const TrainingWindow* w : at) {
+    wake::predict(g, wake::jets_for(w->direction), w->pose.data(), c, mean.data(), var.data());
+    for (std::size_t k = 0; k < n; ++k) {
+      mean_resid[k].push_back(w->features.mean_pa[static_cast<Eigen::Index>(k)] - mean[k]);
+      fluct_resid[k].push_back(w->features.fluct_pa[static_cast<Eigen::Index>(k)] - std::sqrt(still_fluct_pa * still_fluct_pa + var[k]));
+    }
+  }
+  lp.mean_offset_pa.clear();
+  lp.fluct_offset_pa.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    lp.mean_offset_pa.push_back(wake::median(mean_resid[k]));
+    lp.fluct_offset_pa.push_back(wake::median(fluct_resid[k]));
+  }
+}
+
 // One mixture component per (action, training location) whose wake was detected in at least 3
-// windows: the location's mean (and spread, floored), weighted by its share of the action's.
-void calibrate_location_priors(const std::vector<TrainingWindow>& windows, const std::vector<bool>& detected,
-                               WakeFitOptions& o) {
+// windows: the location's mean (and spread, floored), weighted by its share of the action's
+// windows, and with location_offsets its pattern beyond the jet model.
+void calibrate_location_priors(const wake::PortGeometry& g, const std::vector<TrainingWindow>& windows,
+                               const std::vector<bool>& detected, WakeFitOptions& o) {
   o.location_priors.clear();
   if (!o.location_mixture) return;
-  std::map<std::tuple<int, long, long>, std::vector<Eigen::Vector2d>> at;
+  std::map<std::tuple<int, long, long>, std::vector<const TrainingWindow*>> at;
   for (std::size_t i = 0; i < windows.size(); ++i) {
     if (!detected[i]) continue;
     const Eigen::Vector2d p = windows[i].pose.head<2>();
-    at[{windows[i].direction, std::lround(p.x() / 0.01), std::lround(p.y() / 0.01)}].push_back(p);
+    at[{windows[i].direction, std::lround(p.x() / 0.01), std::lround(p.y() / 0.01)}].push_back(&windows[i]);
   }
   std::array<double, 3> total = {0.0, 0.0, 0.0};
-  for (const auto& [key, points] : at)
-    if (points.size() >= 3) total[static_cast<std::size_t>(std::get<0>(key))] += static_cast<double>(points.size());
+  for (const auto& [key, group] : at)
+    if (group.size() >= 3) total[static_cast<std::size_t>(std::get<0>(key))] += static_cast<double>(group.size());
   const double floor2 = o.location_prior_floor_m * o.location_prior_floor_m;
-  for (const auto& [key, points] : at) {
-    if (points.size() < 3) continue;
+  const auto c = wake::pack(o.jet);
+  for (const auto& [key, group] : at) {
+    if (group.size() < 3) continue;
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& q : points) mean += q;
-    mean /= static_cast<double>(points.size());
+    for (const TrainingWindow* w : group) mean += w->pose.head<2>();
+    mean /= static_cast<double>(group.size());
     Eigen::Vector2d var = Eigen::Vector2d::Zero();
-    for (const auto& q : points) var += (q - mean).cwiseAbs2();
-    var /= static_cast<double>(points.size());
+    for (const TrainingWindow* w : group) var += (w->pose.head<2>() - mean).cwiseAbs2();
+    var /= static_cast<double>(group.size());
     WakeLocationPrior lp;
     lp.direction = std::get<0>(key);
     lp.position.mean_m = {mean.x(), mean.y()};
     lp.position.sd_m = {std::sqrt(var.x() + floor2), std::sqrt(var.y() + floor2)};
-    lp.weight = static_cast<double>(points.size()) / total[static_cast<std::size_t>(lp.direction)];
+    lp.weight = static_cast<double>(group.size()) / total[static_cast<std::size_t>(lp.direction)];
+    if (o.location_offsets) location_offsets(g, group, c.data(), o.noise.still_fluct_pa, lp);
     o.location_priors.push_back(lp);
   }
+}
+
+// The options with the location components at `xy` (within 1 cm) removed, the remaining
+// components of each action reweighted to sum to what they did.
+WakeFitOptions without_location(const WakeFitOptions& o, const Eigen::Vector2d& xy) {
+  WakeFitOptions out = o;
+  out.location_priors.clear();
+  std::array<double, 3> kept = {0.0, 0.0, 0.0}, all = {0.0, 0.0, 0.0};
+  for (const auto& lp : o.location_priors) {
+    const auto d = static_cast<std::size_t>(lp.direction);
+    all[d] += lp.weight;
+    if (std::hypot(lp.position.mean_m[0] - xy.x(), lp.position.mean_m[1] - xy.y()) < 0.01) continue;
+    kept[d] += lp.weight;
+    out.location_priors.push_back(lp);
+  }
+  for (auto& lp : out.location_priors) lp.weight *= all[static_cast<std::size_t>(lp.direction)] / kept[static_cast<std::size_t>(lp.direction)];
+  return out;
 }
 
 }  // namespace
@@ -258,14 +299,17 @@ void WakeFitEstimator::fit(const LabelledSource& train) {
   std::vector<bool> detected;
   for (const auto& w : windows) detected.push_back(wake::detection_statistic(w.features, o.noise) >= threshold);
   calibrate_priors(windows, detected, o);
-  calibrate_location_priors(windows, detected, o);
+  calibrate_location_priors(g, windows, detected, o);
   std::vector<Detected> det;
   for (std::size_t i = 0; i < windows.size(); ++i) {
     if (!detected[i]) continue;
     const auto& w = windows[i];
     const auto data = wake::frame_data(w.features, o.noise, o.model_error_fraction);
     Detected d;
-    for (int h = 0; h < 3; ++h) d.fits[h] = wake::fit_hypothesis(g, data, c.data(), h, o);
+    // Each window is fitted without its own location's components: the temperature and the
+    // covariance scale must hold where a leader stands anew, not only where it was learned.
+    const WakeFitOptions held_out = without_location(o, w.pose.head<2>());
+    for (int h = 0; h < 3; ++h) d.fits[h] = wake::fit_hypothesis(g, data, c.data(), h, held_out);
     d.truth = w.pose.head<2>();
     d.direction = w.direction;
     det.push_back(d);

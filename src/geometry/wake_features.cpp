@@ -49,13 +49,14 @@ double detection_threshold(double alpha) {
   return 0.5 * (lo + hi);
 }
 
-namespace {
-
 double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
 }
+
+namespace {
 
 // Median and the SD a Gaussian with that median absolute deviation has.
 std::pair<double, double> median_sd(const std::vector<double>& v) {

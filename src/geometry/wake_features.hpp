@@ -38,6 +38,9 @@ double detection_statistic(const WindowFeatures& f, const WakeNoise& noise);
 /// (half-normal mixture: P = 0.25 exp(-t/2) + 0.5 erfc(sqrt(t/2))).
 double detection_threshold(double alpha);
 
+/// The upper median of `v` (the element at index size / 2 once sorted); 0 when empty.
+double median(std::vector<double> v);
+
 /// Still-water noise from the features of many windows, most of which carry no wake: medians
 /// and median absolute deviations, so that the minority of wake windows does not move them.
 /// Throws std::invalid_argument for fewer than 8 windows.

@@ -1,8 +1,10 @@
 #include "trifuse/geometry/wake_fit.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -67,6 +69,11 @@ std::vector<Problem> WakeLocationPrior::validate() const {
   p.require(direction >= 0 && direction <= 2, "direction", "must be 0 (L), 1 (S) or 2 (R) (got " + std::to_string(direction) + ")");
   p.nested("position", position.validate());
   p.require(std::isfinite(weight) && weight > 0 && weight <= 1, "weight", "must be in (0, 1] (got " + format_number(weight) + ")");
+  for (const auto& [key, offsets] : {std::pair{"mean_offset_pa", &mean_offset_pa}, std::pair{"fluct_offset_pa", &fluct_offset_pa}})
+    p.require(std::all_of(offsets->begin(), offsets->end(), [](double x) { return std::isfinite(x); }), key,
+              "must be finite");
+  p.require(mean_offset_pa.size() == fluct_offset_pa.size(), "fluct_offset_pa",
+            "must have as many ports as mean_offset_pa (" + std::to_string(mean_offset_pa.size()) + ")");
   return p.take();
 }
 
@@ -121,6 +128,12 @@ WakeFitEstimator::WakeFitEstimator(std::string name, WakeFitOptions options, con
   }
   if (rig.pressure_ports.empty()) throw ConfigError({"wake_fit: the rig has no pressure ports"});
   if (rig.pressure_ports.size() > 64) throw ConfigError({"wake_fit: the rig has more than 64 pressure ports"});
+  for (std::size_t i = 0; i < options_.location_priors.size(); ++i) {
+    const auto n = options_.location_priors[i].mean_offset_pa.size();
+    if (n != 0 && n != rig.pressure_ports.size())
+      throw ConfigError({"wake_fit: location_priors[" + std::to_string(i) + "]: " + std::to_string(n) +
+                         " port offsets for a rig of " + std::to_string(rig.pressure_ports.size()) + " ports"});
+  }
   auto g = std::make_shared<Geometry>();
   g->ports = wake::port_geometry(rig, options_);
   geometry_ = std::move(g);

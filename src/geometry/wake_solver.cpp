@@ -281,17 +281,27 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
   // components that carry weight get a covariance.
   std::vector<const WakePositionPrior*> priors;
   std::vector<double> weights;
+  std::vector<FrameData> data;  // a component's model adds its offsets: the data lose them
   for (const WakeLocationPrior* lp : components) {
     priors.push_back(&lp->position);
     weights.push_back((1.0 - o.novel_location_weight) * lp->weight);
+    data.push_back(f);
+    if (lp->mean_offset_pa.size() == static_cast<std::size_t>(f.mean_pa.size())) {
+      data.back().mean_pa -= Eigen::Map<const Eigen::VectorXd>(lp->mean_offset_pa.data(), f.mean_pa.size());
+      data.back().fluct_pa -= Eigen::Map<const Eigen::VectorXd>(lp->fluct_offset_pa.data(), f.fluct_pa.size());
+    }
   }
-  if (o.novel_location_weight > 0) priors.push_back(&o.prior(direction)), weights.push_back(o.novel_location_weight);
+  if (o.novel_location_weight > 0) {
+    priors.push_back(&o.prior(direction));
+    weights.push_back(o.novel_location_weight);
+    data.push_back(f);
+  }
   // A component whose best coarse start scores more than component_prune_cost above the best
   // coarse start of all is not refined (its weight would be below e^-cost unless Ceres gained more).
   std::vector<std::vector<Start>> starts;
   double best_start = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < priors.size(); ++k) {
-    starts.push_back(starts_with_prior(g, f, c, direction, *priors[k], o));
+    starts.push_back(starts_with_prior(g, data[k], c, direction, *priors[k], o));
     if (!starts.back().empty())
       best_start = std::min(best_start, starts.back().front().cost + prior_log_norm(*priors[k]) - std::log(weights[k]));
   }
@@ -301,7 +311,7 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
     if (starts[k].empty() ||
         starts[k].front().cost + prior_log_norm(*priors[k]) - std::log(weights[k]) > best_start + o.component_prune_cost)
       continue;
-    fits[k] = solve_with_prior(g, f, c, direction, *priors[k], o, starts[k]);
+    fits[k] = solve_with_prior(g, data[k], c, direction, *priors[k], o, starts[k]);
     if (fits[k].ok) costs[k] = fits[k].cost - std::log(weights[k]);
   }
   WakeHypothesisFit out;
@@ -315,7 +325,7 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
   std::vector<double> w = softmax_of_costs(costs, 1.0);
   for (std::size_t k = 0; k < fits.size(); ++k) {
     if (w[k] < 1e-4) w[k] = 0.0;
-    else if (!add_covariance(g, f, c, direction, *priors[k], o, fits[k])) w[k] = 0.0;
+    else if (!add_covariance(g, data[k], c, direction, *priors[k], o, fits[k])) w[k] = 0.0;
   }
   double sum = 0.0;
   for (double v : w) sum += v;

@@ -381,6 +381,19 @@ TEST(WakeFit, FitCalibratesAMixtureComponentPerTrainingLocation) {
     EXPECT_NEAR(lp.position.sd_m[1], o.location_prior_floor_m, 1e-12);
   }
   for (double w : weight) EXPECT_TRUE(w == 0.0 || std::abs(w - 1.0) < 1e-12) << w;
+  // Each component remembers its location's pattern beyond the jet model, one value per port.
+  for (const auto& lp : c.location_priors) {
+    ASSERT_EQ(lp.mean_offset_pa.size(), rig.pressure_ports.size());
+    ASSERT_EQ(lp.fluct_offset_pa.size(), rig.pressure_ports.size());
+    for (double v : lp.mean_offset_pa) EXPECT_TRUE(std::isfinite(v));
+  }
+  // The temperature and the covariance scale were calibrated without each window's own location.
+  EXPECT_GT(c.temperature, 0.0);
+  EXPECT_GT(c.covariance_scale, 0.0);
+  o.location_offsets = false;
+  WakeFitEstimator plain("wake_fit", o, rig);
+  plain.fit(SyntheticSource(rig));
+  for (const auto& lp : plain.calibrated().location_priors) EXPECT_TRUE(lp.mean_offset_pa.empty());
   // Without the mixture, fit() leaves none (and the single priors do the work).
   o.location_mixture = false;
   WakeFitEstimator single("wake_fit", o, rig);
@@ -425,6 +438,37 @@ TEST(WakeFit, ALocationMixtureSumsTheEvidenceOfItsComponents) {
   EXPECT_NEAR(half.pose[1], ref.pose[1], 1e-6);
 }
 
+TEST(WakeFit, AComponentsOffsetsAreWhatItsModelAddsToTheJet) {
+  // Data that read the component's offsets more than the fixture's window fit that component
+  // exactly as the fixture's window fits the same component without offsets.
+  Fixture fx;
+  WakePositionPrior at;
+  at.mean_m = {1.02, 0.75};
+  at.sd_m = {0.05, 0.05};
+  WakeLocationPrior plain{1, at, 1.0};
+  WakeLocationPrior offset = plain;
+  wake::FrameData shifted = fx.f;
+  for (Eigen::Index k = 0; k < fx.f.mean_pa.size(); ++k) {
+    // A checkerboard no jet makes: +-4 Pa on the means, +-0.5 Pa on the fluctuations.
+    const double sign = k % 2 == 0 ? 1.0 : -1.0;
+    offset.mean_offset_pa.push_back(4.0 * sign);
+    offset.fluct_offset_pa.push_back(0.5 * sign);
+    shifted.mean_pa[k] += offset.mean_offset_pa.back();
+    shifted.fluct_pa[k] += offset.fluct_offset_pa.back();
+  }
+  WakeFitOptions a = fx.o, b = fx.o;
+  a.novel_location_weight = b.novel_location_weight = 0.0;
+  a.location_priors = {plain};
+  b.location_priors = {offset};
+  const WakeHypothesisFit ref = wake::fit_hypothesis(fx.g, fx.f, fx.c.data(), 1, a);
+  const WakeHypothesisFit got = wake::fit_hypothesis(fx.g, shifted, fx.c.data(), 1, b);
+  ASSERT_TRUE(ref.ok && got.ok);
+  EXPECT_NEAR(got.cost, ref.cost, 1e-9);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(got.pose[i], ref.pose[i], 1e-9);
+  // Without the offsets the shifted data fit otherwise: the equality above is the offsets' doing.
+  EXPECT_GT(std::abs(wake::fit_hypothesis(fx.g, shifted, fx.c.data(), 1, a).cost - ref.cost), 0.1);
+}
+
 // ---------------------------------------------------------------- options
 
 TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
@@ -437,7 +481,7 @@ TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
   o.detection_false_alarm = 0.9;
   o.prior_left.sd_m = {0.0, 1.0};
   o.jet_calibration_range_m = 0.0;
-  o.location_priors.push_back(WakeLocationPrior{3, WakePositionPrior{}, 0.0});
+  o.location_priors.push_back(WakeLocationPrior{3, WakePositionPrior{}, 0.0, {1.0}, {}});
   o.novel_location_weight = 1.0;
   o.component_prune_cost = std::nan("");
   const auto problems = o.validate();
@@ -445,10 +489,15 @@ TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
   for (const auto& p : problems) keys.push_back(p.key);
   for (const char* k : {"jet.spread_rate", "noise.still_fluct_pa", "thruster_spacing_m", "search_x_m", "min_samples",
                         "detection_false_alarm", "prior_left.sd_m", "jet_calibration_range_m",
-                        "location_priors[0].direction", "location_priors[0].weight", "novel_location_weight",
-                        "component_prune_cost"})
+                        "location_priors[0].direction", "location_priors[0].weight", "location_priors[0].fluct_offset_pa",
+                        "novel_location_weight", "component_prune_cost"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-  EXPECT_EQ(problems.size(), 12u);
+  EXPECT_EQ(problems.size(), 13u);
+  // Offsets for another number of ports than the rig has are refused when the estimator is built.
+  WakeFitOptions wrong;
+  wrong.location_priors.push_back(WakeLocationPrior{1, WakePositionPrior{}, 1.0, {1.0, 2.0}, {0.0, 0.0}});
+  EXPECT_TRUE(wrong.validate().empty());
+  EXPECT_THROW(WakeFitEstimator("wf", wrong, SensorRig::paper_default()), ConfigError);
   EXPECT_TRUE(WakeFitOptions{}.validate().empty());
 }
 

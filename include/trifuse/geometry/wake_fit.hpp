@@ -85,6 +85,11 @@ struct WakeLocationPrior {
   int direction = 1;  ///< 0 L, 1 S, 2 R
   WakePositionPrior position;
   double weight = 1.0;
+  /// What the ports read at this location beyond the jet model (per port, the median over the
+  /// location's training windows with the model at the truth's pose): the component's model is
+  /// the jet's prediction plus these. Empty: the jet alone.
+  std::vector<double> mean_offset_pa;
+  std::vector<double> fluct_offset_pa;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -92,6 +97,8 @@ struct WakeLocationPrior {
     v("direction", direction, "the action: 0 L, 1 S, 2 R");
     v("position", position, "Gaussian prior on the leader's world (x, y) [m]");
     v("weight", weight, "the component's weight within its action");
+    v("mean_offset_pa", mean_offset_pa, "per port: window mean beyond the jet model at this location [Pa]");
+    v("fluct_offset_pa", fluct_offset_pa, "per port: fluctuation beyond the jet model at this location [Pa]");
   }
 };
 
@@ -113,6 +120,9 @@ struct WakeFitOptions {
   /// then tells L from R; elsewhere the components are where the leader may be, not a constraint.
   bool location_mixture = true;
   double location_prior_floor_m = 0.05;  ///< smallest SD of a location component [m]
+  /// fit() records each location component's offsets beyond the jet model (what a leader
+  /// returning to a trained location will load the ports with).
+  bool location_offsets = true;
   std::vector<WakeLocationPrior> location_priors;  ///< calibrated by fit(); none: the single priors
   /// The mixture's weight on the hypothesis' single broad prior: a leader where no training
   /// leader stood (0: only the training locations).
@@ -164,6 +174,7 @@ struct WakeFitOptions {
     v("position_prior_floor_m", position_prior_floor_m, "smallest calibrated prior SD [m]");
     v("location_mixture", location_mixture, "fit() gives each hypothesis a mixture prior over its training locations");
     v("location_prior_floor_m", location_prior_floor_m, "smallest SD of a location component [m]");
+    v("location_offsets", location_offsets, "fit() records each location component's pattern beyond the jet model");
     v("location_priors", location_priors, "the mixture components (calibrated); none: the single priors");
     v("novel_location_weight", novel_location_weight, "the mixture's weight on the single broad prior (a new location)");
     v("component_prune_cost", component_prune_cost,
