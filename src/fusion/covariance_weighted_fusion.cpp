@@ -1,5 +1,7 @@
 #include "trifuse/fusion/covariance_weighted_fusion.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 
 #include "members.hpp"
@@ -43,8 +45,9 @@ std::vector<std::size_t> gate_members(const std::vector<WeightedPosition>& items
       const WeightedPosition& mine = items[keep[k]];
       const Eigen::Vector2d r = mine.position_m - rest.position_m;
       const double d2 = r.dot((mine.covariance_m2 + rest.covariance_m2).ldlt().solve(r));
-      // Ties (two members: the same distance both ways) drop the later one.
-      if (d2 >= worst) {
+      // Ties (two members: the same distance both ways, up to rounding, which differs with the
+      // order of the inversions) drop the later one.
+      if (d2 >= worst - 1e-9 * std::max(1.0, worst)) {
         worst = d2;
         worst_at = k;
       }

@@ -270,74 +270,85 @@ void mix_positions(const WakeHypothesisFit* fits, const double* w, std::size_t n
 
 }  // namespace
 
-WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, const double* c, int direction,
-                                 const WakeFitOptions& o) {
-  std::vector<const WakeLocationPrior*> components;
-  for (const auto& lp : o.location_priors)
-    if (lp.direction == direction) components.push_back(&lp);
-  if (components.empty()) return fit_with_prior(g, f, c, direction, o.prior(direction), o);
-  // The mixture prior: one fit per component; the hypothesis' cost is -log of the evidence
-  // summed over the components (each weighted), its position their posterior mixture. Only the
-  // components that carry weight get a covariance.
-  std::vector<const WakePositionPrior*> priors;
-  std::vector<double> weights;
-  std::vector<FrameData> data;  // a component's model adds its offsets: the data lose them
-  for (const WakeLocationPrior* lp : components) {
-    priors.push_back(&lp->position);
-    weights.push_back((1.0 - o.novel_location_weight) * lp->weight);
-    data.push_back(f);
-    if (lp->mean_offset_pa.size() == static_cast<std::size_t>(f.mean_pa.size())) {
-      data.back().mean_pa -= Eigen::Map<const Eigen::VectorXd>(lp->mean_offset_pa.data(), f.mean_pa.size());
-      data.back().fluct_pa -= Eigen::Map<const Eigen::VectorXd>(lp->fluct_offset_pa.data(), f.fluct_pa.size());
+namespace {
+
+// One component of a hypothesis' mixture prior: its position prior, its weight, and the data
+// with its offsets taken off (its model is the jet's prediction plus them).
+struct Component {
+  const WakePositionPrior* prior;
+  double weight;
+  FrameData data;
+};
+
+std::vector<Component> mixture_components(const FrameData& f, int direction, const WakeFitOptions& o) {
+  std::vector<Component> out;
+  for (const auto& lp : o.location_priors) {
+    if (lp.direction != direction) continue;
+    Component k{&lp.position, (1.0 - o.novel_location_weight) * lp.weight, f};
+    if (lp.mean_offset_pa.size() == static_cast<std::size_t>(f.mean_pa.size())) {
+      k.data.mean_pa -= Eigen::Map<const Eigen::VectorXd>(lp.mean_offset_pa.data(), f.mean_pa.size());
+      k.data.fluct_pa -= Eigen::Map<const Eigen::VectorXd>(lp.fluct_offset_pa.data(), f.fluct_pa.size());
     }
+    out.push_back(std::move(k));
   }
-  if (o.novel_location_weight > 0) {
-    priors.push_back(&o.prior(direction));
-    weights.push_back(o.novel_location_weight);
-    data.push_back(f);
-  }
-  // A component whose best coarse start scores more than component_prune_cost above the best
-  // coarse start of all is not refined (its weight would be below e^-cost unless Ceres gained more).
+  if (!out.empty() && o.novel_location_weight > 0) out.push_back(Component{&o.prior(direction), o.novel_location_weight, f});
+  return out;
+}
+
+// The mixture: one fit per component; the hypothesis' cost is -log of the evidence summed over
+// the components (each weighted), its position their posterior mixture. Only the components that
+// carry weight get a covariance. A component whose best coarse start scores more than
+// component_prune_cost above the best coarse start of all is not refined (its weight would be
+// below e^-cost unless Ceres gained more).
+WakeHypothesisFit fit_mixture(const PortGeometry& g, const std::vector<Component>& components, const double* c,
+                              int direction, const WakeFitOptions& o) {
+  const std::size_t n = components.size();
   std::vector<std::vector<Start>> starts;
-  double best_start = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < priors.size(); ++k) {
-    starts.push_back(starts_with_prior(g, data[k], c, direction, *priors[k], o));
-    if (!starts.back().empty())
-      best_start = std::min(best_start, starts.back().front().cost + prior_log_norm(*priors[k]) - std::log(weights[k]));
+  std::vector<double> start_cost(n, std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < n; ++k) {
+    const Component& m = components[k];
+    starts.push_back(starts_with_prior(g, m.data, c, direction, *m.prior, o));
+    if (!starts.back().empty()) start_cost[k] = starts.back().front().cost + prior_log_norm(*m.prior) - std::log(m.weight);
   }
-  std::vector<WakeHypothesisFit> fits(priors.size());
-  std::vector<double> costs(priors.size(), std::numeric_limits<double>::infinity());
-  for (std::size_t k = 0; k < priors.size(); ++k) {
-    if (starts[k].empty() ||
-        starts[k].front().cost + prior_log_norm(*priors[k]) - std::log(weights[k]) > best_start + o.component_prune_cost)
-      continue;
-    fits[k] = solve_with_prior(g, data[k], c, direction, *priors[k], o, starts[k]);
-    if (fits[k].ok) costs[k] = fits[k].cost - std::log(weights[k]);
+  const double best_start = *std::min_element(start_cost.begin(), start_cost.end());
+  std::vector<WakeHypothesisFit> fits(n);
+  std::vector<double> costs(n, std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(start_cost[k] <= best_start + o.component_prune_cost)) continue;
+    fits[k] = solve_with_prior(g, components[k].data, c, direction, *components[k].prior, o, starts[k]);
+    if (fits[k].ok) costs[k] = fits[k].cost - std::log(components[k].weight);
   }
   WakeHypothesisFit out;
-  const auto finite_min = [&] { return *std::min_element(costs.begin(), costs.end()); };
-  if (!std::isfinite(finite_min())) return out;
+  const double c0 = *std::min_element(costs.begin(), costs.end());
+  if (!std::isfinite(c0)) return out;
   double evidence = 0.0;
-  const double c0 = finite_min();
   for (double ck : costs)
     if (std::isfinite(ck)) evidence += std::exp(-(ck - c0));
   out.cost = c0 - std::log(evidence);
   std::vector<double> w = softmax_of_costs(costs, 1.0);
-  for (std::size_t k = 0; k < fits.size(); ++k) {
-    if (w[k] < 1e-4) w[k] = 0.0;
-    else if (!add_covariance(g, data[k], c, direction, *priors[k], o, fits[k])) w[k] = 0.0;
-  }
   double sum = 0.0;
-  for (double v : w) sum += v;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (w[k] < 1e-4 || !add_covariance(g, components[k].data, c, direction, *components[k].prior, o, fits[k])) w[k] = 0.0;
+    sum += w[k];
+  }
   if (!(sum > 0)) return out;
   for (double& v : w) v /= sum;
   out.ok = true;
   out.pose = fits[static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin())].pose;
   Eigen::Vector2d mean;
-  mix_positions(fits.data(), w.data(), fits.size(), mean, out.covariance_m2);
+  mix_positions(fits.data(), w.data(), n, mean, out.covariance_m2);
   out.pose[0] = mean.x();
   out.pose[1] = mean.y();
   return out;
+}
+
+}  // namespace
+
+WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                                 const WakeFitOptions& o) {
+  const std::vector<Component> components = mixture_components(f, direction, o);
+  if (components.empty()) return fit_with_prior(g, f, c, direction, o.prior(direction), o);
+  return fit_mixture(g, components, c, direction, o);
 }
 
 std::array<double, 3> cost_probabilities(const std::array<double, 3>& costs, const std::array<bool, 3>& ok,

@@ -31,6 +31,13 @@ TEST(CovarianceWeighted, GatingDropsTheOutlierOfThree) {
   EXPECT_EQ(gate_members(items, 9.21), (std::vector<std::size_t>{0, 1}));
   // Two that disagree: the first is kept.
   EXPECT_EQ(gate_members({items[0], items[2]}, 9.21), (std::vector<std::size_t>{0}));
+  // ... also when the two distances differ by rounding only (unequal, correlated covariances:
+  // a network and a wake fit 0.97 m apart on the quick profile, x040_y090_L frame 29).
+  Eigen::Matrix2d Cn, Cw;
+  Cn << 0.0016342, -0.000133353, -0.000133353, 0.00361247;
+  Cw << 0.0221341, 0.00348848, 0.00348848, 0.0810858;
+  EXPECT_EQ(gate_members({{{0.413362, 0.814529}, Cn}, {{0.98998, 1.60822}, Cw}}, 9.21), (std::vector<std::size_t>{0}));
+  EXPECT_EQ(gate_members({{{0.98998, 1.60822}, Cw}, {{0.413362, 0.814529}, Cn}}, 9.21), (std::vector<std::size_t>{0}));
   // Agreeing members all stay.
   EXPECT_EQ(gate_members({items[0], items[1]}, 9.21).size(), 2u);
 }
