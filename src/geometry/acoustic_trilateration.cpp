@@ -253,6 +253,20 @@ void AcousticTrilateration::fit(const LabelledSource& train) {
 
 namespace {
 
+// The hypothesis nearest a leader's heading, when it is nearer than half the gap to any other
+// (a turning leader counts for the hypothesis it is passing); -1 otherwise.
+int nearest_hypothesis(const std::vector<double>& hypotheses_deg, double heading_rad) {
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity(), half_gap = 180.0;
+  for (std::size_t i = 0; i < hypotheses_deg.size(); ++i) {
+    const double d = std::abs(std::remainder(heading_rad / kDeg - hypotheses_deg[i], 360.0));
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
+    for (std::size_t j = i + 1; j < hypotheses_deg.size(); ++j)
+      half_gap = std::min(half_gap, 0.5 * std::abs(std::remainder(hypotheses_deg[i] - hypotheses_deg[j], 360.0)));
+  }
+  return best_d < half_gap ? best : -1;
+}
+
 // solve() on a training frame; a frame that throws (broken input) is skipped like an invalid one.
 template <class Solve>
 Estimate solve_training_frame(const Solve& solve) {
@@ -271,7 +285,7 @@ void AcousticTrilateration::calibrate_heading_temperature(const LabelledSource& 
   const std::size_t bands = state.calibration.heading_temperature.size();
   std::vector<std::vector<ScoredDecision>> decisions(bands);
   train.for_each([&](const Observation& obs, const GroundTruth& truth) {
-    const int k = state.model.heading_index(truth.heading_rad);
+    const int k = nearest_hypothesis(options_.heading_hypotheses_deg, truth.heading_rad);
     if (!obs.ranges || k < 0) return;
     SolveTrace trace;
     if (!solve_training_frame([&] { return solve(obs, &trace); }).valid) return;

@@ -235,7 +235,8 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
 // range off by a few deterministic millimetres.
 class SceneSource : public LabelledSource {
  public:
-  explicit SceneSource(const Scene& scene) : scene_(scene) {}
+  explicit SceneSource(const Scene& scene, double truth_heading_rad = 0.0)
+      : scene_(scene), truth_heading_rad_(truth_heading_rad) {}
   std::size_t size() const override { return 5 * 6 * 6; }
   void for_each(const Visitor& visit) const override {
     int k = 0;
@@ -246,12 +247,13 @@ class SceneSource : public LabelledSource {
           for (Eigen::Index i = 0; i < obs.ranges->range_m.size(); ++i)
             obs.ranges->range_m[i] += 0.002 * std::sin(1.7 * ++k);
           obs.source = "x" + std::to_string(x) + "y" + std::to_string(y);
-          visit(obs, GroundTruth{x, y, 0.0, Direction::kStraight});
+          visit(obs, GroundTruth{x, y, truth_heading_rad_, Direction::kStraight});
         }
   }
 
  private:
   const Scene& scene_;
+  double truth_heading_rad_;
 };
 
 TEST(AcousticTrilateration, FitCalibratesTheHeadingTemperaturePerRangeBand) {
@@ -287,6 +289,23 @@ TEST(AcousticTrilateration, FitCalibratesTheHeadingTemperaturePerRangeBand) {
   AcousticTrilateration fixed("acoustic", scene.rig, o);
   fixed.fit(SceneSource(scene));
   for (double t : fixed.calibration().heading_temperature) EXPECT_EQ(t, 3.0);
+}
+
+TEST(AcousticTrilateration, ATurningLeaderDecidesTheTemperatureForTheHeadingItIsPassing) {
+  // Hypotheses -45, 0, 45 deg: a leader at 11.5 or 30 deg counts for 0 or 45; one midway (22.5
+  // deg) belongs to neither and decides nothing.
+  Scene scene;
+  const auto decisions = [&](double heading_deg) {
+    AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+    est.fit(SceneSource(scene, heading_deg * M_PI / 180.0));
+    std::size_t n = 0;
+    for (std::size_t d : est.calibration().heading_decisions) n += d;
+    return n;
+  };
+  EXPECT_GT(decisions(0.0), 20u);
+  EXPECT_GT(decisions(11.5), 20u);  // the same frames, labelled off the hypothesis
+  EXPECT_GT(decisions(30.0), 0u);
+  EXPECT_EQ(decisions(22.5), 0u);
 }
 
 TEST(AcousticTrilateration, AHotterHeadingPosteriorIsSofter) {
