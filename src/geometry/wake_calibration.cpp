@@ -211,8 +211,9 @@ void location_offsets(const wake::PortGeometry& g, const std::vector<const Train
   for (const TrainingWindow* w : at) {
     wake::predict(g, wake::jets_for(w->direction), w->pose.data(), c, mean.data(), var.data());
     for (std::size_t k = 0; k < n; ++k) {
-      mean_resid[k].push_back(w->features.mean_pa[static_cast<Eigen::Index>(k)] - mean[k]);
-      fluct_resid[k].push_back(w->features.fluct_pa[static_cast<Eigen::Index>(k)] - std::sqrt(still_fluct_pa * still_fluct_pa + var[k]));
+      const auto i = static_cast<Eigen::Index>(k);
+      mean_resid[k].push_back(w->features.mean_pa[i] - mean[k]);
+      fluct_resid[k].push_back(w->features.fluct_pa[i] - std::sqrt(still_fluct_pa * still_fluct_pa + var[k]));
     }
   }
   lp.mean_offset_pa.clear();
@@ -272,7 +273,10 @@ WakeFitOptions without_location(const WakeFitOptions& o, const Eigen::Vector2d& 
     kept[d] += lp.weight;
     out.location_priors.push_back(lp);
   }
-  for (auto& lp : out.location_priors) lp.weight *= all[static_cast<std::size_t>(lp.direction)] / kept[static_cast<std::size_t>(lp.direction)];
+  for (auto& lp : out.location_priors) {
+    const auto d = static_cast<std::size_t>(lp.direction);
+    lp.weight *= all[d] / kept[d];  // kept[d] > 0: lp itself was kept
+  }
   return out;
 }
 
