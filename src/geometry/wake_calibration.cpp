@@ -151,6 +151,7 @@ struct Detected {
   std::array<WakeHypothesisFit, 3> fits;
   Eigen::Vector2d truth;
   int direction;
+  double residual_at_best[3];  ///< the jet model's squared normalized residuals at each fit's pose
 };
 
 // The softmax temperature that maximizes the likelihood of the true actions.
@@ -177,6 +178,20 @@ double calibrate_covariance_scale(const std::vector<Detected>& det, double tempe
   }
   if (m2.size() < 10) return fallback;
   return std::clamp(scale_to_cover(std::move(m2)), 1e-3, 1e4);
+}
+
+// fit_gate_factor times the 99th percentile of the training windows' residuals at their most
+// probable hypothesis (each fitted without its own location); infinity when off or too few.
+double calibrate_fit_gate(const std::vector<Detected>& det, const WakeFitOptions& o) {
+  if (o.fit_gate_factor <= 0) return std::numeric_limits<double>::infinity();
+  std::vector<double> r;
+  for (const auto& d : det) {
+    const auto s = wake::combine(d.fits, o.temperature);
+    if (s.best >= 0 && std::isfinite(d.residual_at_best[s.best])) r.push_back(d.residual_at_best[s.best]);
+  }
+  if (r.size() < 20) return o.fit_gate_residual;
+  std::sort(r.begin(), r.end());
+  return o.fit_gate_factor * r[std::min(r.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(r.size())))];
 }
 
 // Where the training leaders of each action were when their wake was detected.
@@ -313,13 +328,17 @@ void WakeFitEstimator::fit(const LabelledSource& train) {
     // Each window is fitted without its own location's components: the temperature and the
     // covariance scale must hold where a leader stands anew, not only where it was learned.
     const WakeFitOptions held_out = without_location(o, w.pose.head<2>());
-    for (int h = 0; h < 3; ++h) d.fits[h] = wake::fit_hypothesis(g, data, c.data(), h, held_out);
+    for (int h = 0; h < 3; ++h) {
+      d.fits[h] = wake::fit_hypothesis(g, data, c.data(), h, held_out);
+      d.residual_at_best[h] = d.fits[h].ok ? wake::fit_residual(g, data, c.data(), h, d.fits[h]) : NAN;
+    }
     d.truth = w.pose.head<2>();
     d.direction = w.direction;
     det.push_back(d);
   }
   o.temperature = calibrate_temperature(det, o.temperature);
   o.covariance_scale = calibrate_covariance_scale(det, o.temperature, o.covariance_scale);
+  o.fit_gate_residual = calibrate_fit_gate(det, o);
   options_ = o;
 }
 

@@ -108,6 +108,10 @@ std::vector<Problem> WakeFitOptions::validate() const {
   p.require(std::isfinite(model_error_fraction) && model_error_fraction >= 0, "model_error_fraction",
             "must be >= 0 (got " + format_number(model_error_fraction) + ")");
   positive(p, temperature, "temperature");
+  p.require(std::isfinite(fit_gate_factor) && fit_gate_factor >= 0, "fit_gate_factor",
+            "must be >= 0 (0: off) (got " + format_number(fit_gate_factor) + ")");
+  p.require(!std::isnan(fit_gate_residual) && fit_gate_residual > 0, "fit_gate_residual",
+            "must be > 0 (inf: no bound) (got " + format_number(fit_gate_residual) + ")");
   positive(p, covariance_scale, "covariance_scale");
   p.require(max_iterations >= 1, "max_iterations", "must be >= 1 (got " + std::to_string(max_iterations) + ")");
   p.require(starts_per_hypothesis >= 1 && starts_per_hypothesis <= 8, "starts_per_hypothesis",
@@ -188,6 +192,14 @@ Estimate WakeFitEstimator::estimate_impl(const Observation& obs) {
   for (int h = 0; h < 3; ++h) fits[h] = wake::fit_hypothesis(geometry_->ports, data, c.data(), h, options_);
   const auto sol = wake::combine(fits, options_.temperature);
   if (sol.best < 0) return Estimate::invalid("wake detected but no hypothesis could be fitted");
+  const double residual = wake::fit_residual(geometry_->ports, data, c.data(), sol.best, sol.fits[sol.best]);
+  if (options_.fit_gate_factor > 0 && !(residual <= options_.fit_gate_residual)) {
+    std::ostringstream s;
+    s.precision(3);
+    s << "the window does not fit a wake the model knows (residual " << residual << " > " << options_.fit_gate_residual
+      << "): a current or another disturbance";
+    return Estimate::invalid(s.str());
+  }
   Estimate e;
   e.covariance_m2 = options_.covariance_scale * sol.covariance_m2;
   e.covariance_m2(1, 0) = e.covariance_m2(0, 1);

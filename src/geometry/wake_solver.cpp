@@ -351,6 +351,15 @@ WakeHypothesisFit fit_hypothesis(const PortGeometry& g, const FrameData& f, cons
   return fit_mixture(g, components, c, direction, o);
 }
 
+double fit_residual(const PortGeometry& g, const FrameData& f, const double* c, int direction,
+                    const WakeHypothesisFit& fit) {
+  std::vector<double> r(2 * g.size());
+  frame_residuals(g, jets_for(direction), f, fit.pose.data(), c, r.data());
+  double s = 0.0;
+  for (double v : r) s += v * v;
+  return s;
+}
+
 std::array<double, 3> cost_probabilities(const std::array<double, 3>& costs, const std::array<bool, 3>& ok,
                                          double temperature) {
   std::vector<double> c(3);

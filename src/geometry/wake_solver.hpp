@@ -43,6 +43,11 @@ struct WakeSolution {
 };
 WakeSolution combine(const std::array<WakeHypothesisFit, 3>& fits, double temperature);
 
+/// The squared normalized residuals of the jet model (no location offsets) at a hypothesis
+/// fit's pose: how well the window fits a wake the model knows.
+double fit_residual(const PortGeometry& g, const FrameData& f, const double* consts, int direction,
+                    const WakeHypothesisFit& fit);
+
 /// Probabilities from costs: P_h proportional to exp(-(C_h - C_min) / temperature).
 std::array<double, 3> cost_probabilities(const std::array<double, 3>& costs, const std::array<bool, 3>& ok,
                                          double temperature);

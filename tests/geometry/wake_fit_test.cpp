@@ -190,6 +190,22 @@ TEST(WakeFit, StrongStraightWakeIsValidStraightAndNear) {
   EXPECT_LT(std::abs(*e.heading_rad), 0.3);
 }
 
+TEST(WakeFit, AWindowNoWakeOfTheModelExplainsIsInvalidWithAReason) {
+  // The same strong wake, fitted, against a bound it passes and one it cannot: past the bound
+  // the window is a disturbance the model does not know (a current), not a leader.
+  const SensorRig rig = SensorRig::paper_default();
+  const TestLeader leader{1.0, 0.75, true, true};
+  const Observation obs = observation(synthetic_window(rig, &leader, 1));
+  WakeFitOptions o = matched_options();
+  ASSERT_TRUE(WakeFitEstimator("wf", o, rig).estimate(obs).valid);  // no bound before fit()
+  o.fit_gate_residual = 1e-3;
+  const Estimate e = WakeFitEstimator("wf", o, rig).estimate(obs);
+  EXPECT_FALSE(e.valid);
+  EXPECT_NE(e.invalid_reason.find("does not fit a wake the model knows"), std::string::npos) << e.invalid_reason;
+  o.fit_gate_factor = 0.0;  // the test off
+  EXPECT_TRUE(WakeFitEstimator("wf", o, rig).estimate(obs).valid);
+}
+
 TEST(WakeFit, PureNoiseIsInvalid) {
   const SensorRig rig = SensorRig::paper_default();
   WakeFitEstimator est("wake_fit", matched_options(), rig);
@@ -387,9 +403,12 @@ TEST(WakeFit, FitCalibratesAMixtureComponentPerTrainingLocation) {
     ASSERT_EQ(lp.fluct_offset_pa.size(), rig.pressure_ports.size());
     for (double v : lp.mean_offset_pa) EXPECT_TRUE(std::isfinite(v));
   }
-  // The temperature and the covariance scale were calibrated without each window's own location.
+  // The temperature and the covariance scale were calibrated without each window's own location,
+  // and so was the bound on how badly a wake may fit.
   EXPECT_GT(c.temperature, 0.0);
   EXPECT_GT(c.covariance_scale, 0.0);
+  EXPECT_TRUE(std::isfinite(c.fit_gate_residual));
+  EXPECT_GT(c.fit_gate_residual, 0.0);
   o.location_offsets = false;
   WakeFitEstimator plain("wake_fit", o, rig);
   plain.fit(SyntheticSource(rig));
@@ -484,15 +503,16 @@ TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
   o.location_priors.push_back(WakeLocationPrior{3, WakePositionPrior{}, 0.0, {1.0}, {}});
   o.novel_location_weight = 1.0;
   o.component_prune_cost = std::nan("");
+  o.fit_gate_factor = -1.0;
   const auto problems = o.validate();
   std::vector<std::string> keys;
   for (const auto& p : problems) keys.push_back(p.key);
   for (const char* k : {"jet.spread_rate", "noise.still_fluct_pa", "thruster_spacing_m", "search_x_m", "min_samples",
                         "detection_false_alarm", "prior_left.sd_m", "jet_calibration_range_m",
                         "location_priors[0].direction", "location_priors[0].weight", "location_priors[0].fluct_offset_pa",
-                        "novel_location_weight", "component_prune_cost"})
+                        "novel_location_weight", "component_prune_cost", "fit_gate_factor"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-  EXPECT_EQ(problems.size(), 13u);
+  EXPECT_EQ(problems.size(), 14u);
   // Offsets for another number of ports than the rig has are refused when the estimator is built.
   WakeFitOptions wrong;
   wrong.location_priors.push_back(WakeLocationPrior{1, WakePositionPrior{}, 1.0, {1.0, 2.0}, {0.0, 0.0}});

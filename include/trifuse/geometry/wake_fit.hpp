@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -139,6 +140,13 @@ struct WakeFitOptions {
   /// few-pascal noise never repeats that long).
   int stuck_run_samples = 10;
   double detection_false_alarm = 0.001;  ///< still-water probability of declaring a wake
+  /// A detected window whose best fit leaves squared normalized residuals (the jet model at the
+  /// estimate's pose) above this factor times the 99th percentile of the training windows'
+  /// (each fitted without its own location) is not a wake the model knows (a current, another
+  /// disturbance): invalid. 0: no such test.
+  double fit_gate_factor = 2.0;
+  /// The calibrated bound on those residuals (fit() sets it; infinity: no bound).
+  double fit_gate_residual = std::numeric_limits<double>::infinity();
   double model_error_fraction = 0.15; ///< model error SD per Pa of signal (calibrated)
   double temperature = 1.0;           ///< softmax temperature on the hypothesis costs (calibrated)
   double covariance_scale = 1.0;      ///< factor on the Ceres covariance (calibrated)
@@ -185,6 +193,9 @@ struct WakeFitOptions {
     v("max_plausible_pa", max_plausible_pa, "a port beyond this |relative pressure| is broken, the window unusable [Pa]");
     v("stuck_run_samples", stuck_run_samples, "identical trailing samples that mark a port as stuck");
     v("detection_false_alarm", detection_false_alarm, "still-water probability of declaring a wake");
+    v("fit_gate_factor", fit_gate_factor,
+      "a window fitting worse than this times the training windows' 99th percentile is invalid; 0: off");
+    v("fit_gate_residual", fit_gate_residual, "calibrated bound on a fit's squared normalized residuals (inf: none)");
     v("model_error_fraction", model_error_fraction, "model error SD per Pa of signal");
     v("temperature", temperature, "softmax temperature on the hypothesis costs");
     v("covariance_scale", covariance_scale, "factor on the Ceres covariance");
