@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "trifuse/core/range_consensus.hpp"
 
@@ -97,6 +98,19 @@ int AcousticEchoModel::heading_index(double heading) const {
   for (std::size_t k = 0; k < h.size(); ++k)
     if (std::abs(std::remainder(heading - h[k] * kDeg, 2 * M_PI)) < 1.0 * kDeg) return static_cast<int>(k);
   return -1;
+}
+
+int AcousticEchoModel::nearest_heading_index(double heading) const {
+  const auto& h = options_.heading_hypotheses_deg;
+  int best = -1;
+  double best_d = std::numeric_limits<double>::infinity(), half_gap = 180.0;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const double d = std::abs(std::remainder(heading / kDeg - h[i], 360.0));
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
+    for (std::size_t j = i + 1; j < h.size(); ++j)
+      half_gap = std::min(half_gap, 0.5 * std::abs(std::remainder(h[i] - h[j], 360.0)));
+  }
+  return best_d < half_gap ? best : -1;
 }
 
 double AcousticEchoModel::correction_m(int ranger, HullPart part, double aspect, const Eigen::Vector2d& xy,

@@ -68,6 +68,9 @@ class AcousticEchoModel {
   double global_correction_m(int ranger, HullPart part, double aspect_rad, const AcousticCalibration& cal) const;
   /// Index of the heading hypothesis within 1 deg of `heading_rad`, or -1.
   int heading_index(double heading_rad) const;
+  /// The hypothesis nearest `heading_rad` when it is nearer than half the gap to any other (a
+  /// turning leader counts for the hypothesis it is passing); -1 otherwise.
+  int nearest_heading_index(double heading_rad) const;
 
   /// The part within ranger i's cone whose (corrected) range is closest to `range_m`, when it is
   /// within `gate_m` + gate_sigma sigma; std::nullopt when none is.

@@ -11,6 +11,7 @@
 #include "acoustic_heading_fit.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
+#include "trifuse/core/position_mixture.hpp"
 #include "trifuse/core/softmax_temperature.hpp"
 
 namespace trifuse::geometry {
@@ -35,20 +36,19 @@ struct HeadingMixture {
 
 // Computes the covariance of each fit that carries weight; none when one is rank-deficient.
 std::optional<HeadingMixture> mix_headings(const AcousticEchoModel& model, std::vector<HeadingFit>& fits,
-                                           double best_score, double temperature) {
+                                           double temperature) {
   HeadingMixture m;
+  std::vector<double> scores;
+  for (const auto& f : fits) scores.push_back(f.score);
+  m.weight = softmax_of_costs(scores, temperature);
   double wsum = 0;
-  for (const auto& f : fits) wsum += m.weight.emplace_back(std::exp(-(f.score - best_score) / temperature));
-  for (double& w : m.weight) w = w / wsum < 1e-4 ? 0.0 : w / wsum;
-  wsum = 0;
-  for (double w : m.weight) wsum += w;
-  for (std::size_t k = 0; k < fits.size(); ++k) m.mean_m += (m.weight[k] /= wsum) * fits[k].xy;
+  for (double& w : m.weight) wsum += (w = w < 1e-4 ? 0.0 : w);
   for (std::size_t k = 0; k < fits.size(); ++k) {
-    if (m.weight[k] == 0.0) continue;
-    if (!heading_fit_covariance(model, fits[k])) return std::nullopt;
-    const Eigen::Vector2d d = fits[k].xy - m.mean_m;
-    m.covariance_m2 += m.weight[k] * (fits[k].covariance_m2 + d * d.transpose());
+    m.weight[k] /= wsum;
+    if (m.weight[k] > 0 && !heading_fit_covariance(model, fits[k])) return std::nullopt;
   }
+  moment_match(fits.size(), m.weight.data(), [&](std::size_t k) { return fits[k].xy; },
+               [&](std::size_t k) { return fits[k].covariance_m2; }, m.mean_m, m.covariance_m2);
   return m;
 }
 
@@ -208,7 +208,7 @@ Estimate AcousticTrilateration::solve(const Observation& obs, SolveTrace* trace)
   if (best->target_echoes == 2 && best->cone_violations > 0)
     return Estimate::invalid("two beams on the leader and the beam cones contradict the fit");
 
-  const auto mixture = mix_headings(model, fits, best->score, temperature);
+  const auto mixture = mix_headings(model, fits, temperature);
   if (!mixture) return Estimate::invalid("the fit's covariance is rank-deficient");
   const std::vector<double>& w = mixture->weight;
   const Eigen::Vector2d& mean = mixture->mean_m;
@@ -253,20 +253,6 @@ void AcousticTrilateration::fit(const LabelledSource& train) {
 
 namespace {
 
-// The hypothesis nearest a leader's heading, when it is nearer than half the gap to any other
-// (a turning leader counts for the hypothesis it is passing); -1 otherwise.
-int nearest_hypothesis(const std::vector<double>& hypotheses_deg, double heading_rad) {
-  int best = -1;
-  double best_d = std::numeric_limits<double>::infinity(), half_gap = 180.0;
-  for (std::size_t i = 0; i < hypotheses_deg.size(); ++i) {
-    const double d = std::abs(std::remainder(heading_rad / kDeg - hypotheses_deg[i], 360.0));
-    if (d < best_d) best_d = d, best = static_cast<int>(i);
-    for (std::size_t j = i + 1; j < hypotheses_deg.size(); ++j)
-      half_gap = std::min(half_gap, 0.5 * std::abs(std::remainder(hypotheses_deg[i] - hypotheses_deg[j], 360.0)));
-  }
-  return best_d < half_gap ? best : -1;
-}
-
 // solve() on a training frame; a frame that throws (broken input) is skipped like an invalid one.
 template <class Solve>
 Estimate solve_training_frame(const Solve& solve) {
@@ -285,7 +271,7 @@ void AcousticTrilateration::calibrate_heading_temperature(const LabelledSource& 
   const std::size_t bands = state.calibration.heading_temperature.size();
   std::vector<std::vector<ScoredDecision>> decisions(bands);
   train.for_each([&](const Observation& obs, const GroundTruth& truth) {
-    const int k = nearest_hypothesis(options_.heading_hypotheses_deg, truth.heading_rad);
+    const int k = state.model.nearest_heading_index(truth.heading_rad);
     if (!obs.ranges || k < 0) return;
     SolveTrace trace;
     if (!solve_training_frame([&] { return solve(obs, &trace); }).valid) return;

@@ -192,8 +192,10 @@ Estimate WakeFitEstimator::estimate_impl(const Observation& obs) {
   for (int h = 0; h < 3; ++h) fits[h] = wake::fit_hypothesis(geometry_->ports, data, c.data(), h, options_);
   const auto sol = wake::combine(fits, options_.temperature);
   if (sol.best < 0) return Estimate::invalid("wake detected but no hypothesis could be fitted");
-  const double residual = wake::fit_residual(geometry_->ports, data, c.data(), sol.best, sol.fits[sol.best]);
-  if (options_.fit_gate_factor > 0 && !(residual <= options_.fit_gate_residual)) {
+  const double residual = options_.fit_gate_factor > 0
+                              ? wake::fit_residual(geometry_->ports, data, c.data(), sol.best, sol.fits[sol.best])
+                              : 0.0;
+  if (!(residual <= options_.fit_gate_residual)) {
     std::ostringstream s;
     s.precision(3);
     s << "the window does not fit a wake the model knows (residual " << residual << " > " << options_.fit_gate_residual

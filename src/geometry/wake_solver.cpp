@@ -7,6 +7,7 @@
 
 #include <ceres/ceres.h>
 
+#include "trifuse/core/position_mixture.hpp"
 #include "trifuse/core/softmax_temperature.hpp"
 
 namespace trifuse::geometry::wake {
@@ -253,21 +254,6 @@ WakeHypothesisFit fit_with_prior(const PortGeometry& g, const FrameData& f, cons
   return fit;
 }
 
-// Moment-matched mixture of `n` fits' (x, y) under weights `w` (summing to 1; a fit of weight 0
-// takes no part).
-void mix_positions(const WakeHypothesisFit* fits, const double* w, std::size_t n, Eigen::Vector2d& mean,
-                   Eigen::Matrix2d& cov) {
-  mean.setZero();
-  cov.setZero();
-  for (std::size_t k = 0; k < n; ++k)
-    if (w[k] > 0) mean += w[k] * Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (w[k] <= 0) continue;
-    const Eigen::Vector2d d = Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]) - mean;
-    cov += w[k] * (fits[k].covariance_m2 + d * d.transpose());
-  }
-}
-
 }  // namespace
 
 namespace {
@@ -336,7 +322,8 @@ WakeHypothesisFit fit_mixture(const PortGeometry& g, const std::vector<Component
   out.ok = true;
   out.pose = fits[static_cast<std::size_t>(std::max_element(w.begin(), w.end()) - w.begin())].pose;
   Eigen::Vector2d mean;
-  mix_positions(fits.data(), w.data(), n, mean, out.covariance_m2);
+  moment_match(n, w.data(), [&](std::size_t k) { return Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]); },
+               [&](std::size_t k) { return fits[k].covariance_m2; }, mean, out.covariance_m2);
   out.pose[0] = mean.x();
   out.pose[1] = mean.y();
   return out;
@@ -380,7 +367,9 @@ WakeSolution combine(const std::array<WakeHypothesisFit, 3>& fits, double temper
   if (!ok[0] && !ok[1] && !ok[2]) return s;
   s.prob = cost_probabilities(costs, ok, temperature);
   s.best = static_cast<int>(std::max_element(s.prob.begin(), s.prob.end()) - s.prob.begin());
-  mix_positions(fits.data(), s.prob.data(), fits.size(), s.mean_m, s.covariance_m2);  // prob is 0 where !ok
+  // prob is 0 where !ok
+  moment_match(fits.size(), s.prob.data(), [&](std::size_t k) { return Eigen::Vector2d(fits[k].pose[0], fits[k].pose[1]); },
+               [&](std::size_t k) { return fits[k].covariance_m2; }, s.mean_m, s.covariance_m2);
   return s;
 }
 
