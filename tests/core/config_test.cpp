@@ -1,5 +1,6 @@
 // Tests of the options machinery: defaults, unknown keys and wrong types rejected with their
 // key path and line, every problem listed at once, dotted overrides.
+#include <array>
 #include <optional>
 
 #include <gtest/gtest.h>
@@ -299,6 +300,41 @@ TEST(Config, WriteThenReadIsTheIdentity) {
   EXPECT_EQ(back.limit, o.limit);
   EXPECT_EQ(back.stages[0].taps, o.stages[0].taps);
   EXPECT_EQ(config::dump(config::to_yaml(back)), text);
+}
+
+// Fixed-size matrices (rows) and arrays of non-scalars, as a saved calibration holds them.
+struct Shapes {
+  std::array<Eigen::Vector2d, 2> points{Eigen::Vector2d(0.5, -1.0), Eigen::Vector2d(0.1, 0.2)};
+  Eigen::Matrix2d m = Eigen::Matrix2d::Identity();
+  std::array<Eigen::Matrix<double, 2, 3>, 1> blocks{Eigen::Matrix<double, 2, 3>::Zero()};
+  template <class V>
+  void fields(V& v) {
+    v("points", points);
+    v("m", m);
+    v("blocks", blocks);
+  }
+};
+
+TEST(Config, MatricesAndArraysOfVectorsRoundTripAndABadShapeIsNamed) {
+  Shapes s;
+  s.points[1] = Eigen::Vector2d(1.0 / 3.0, 2e-17);
+  s.m << 1.0, 0.25, 0.25, 2.0 / 3.0;
+  s.blocks[0] << 1, 2, 3, 4, 5, 6;
+  const std::string text = config::dump(config::to_yaml(s));
+  const Shapes back = config::load<Shapes>(config::load_string(text, "dump"), "dump");
+  EXPECT_EQ(back.points[1], s.points[1]);
+  EXPECT_EQ(back.m, s.m);
+  EXPECT_EQ(back.blocks[0], s.blocks[0]);
+  try {
+    config::load<Shapes>(config::load_string("m: [[1, 0]]\nblocks: [[[1, 2, 3], [4, 5]]]\npoints: [[1, 2]]\n", "f.yaml"),
+                         "f.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("m: expected 2 rows of 2 numbers"), std::string::npos) << w;
+    EXPECT_NE(w.find("blocks[0][1]: expected a sequence of 3 numbers"), std::string::npos) << w;
+    EXPECT_NE(w.find("points: expected a sequence of 2 items"), std::string::npos) << w;
+  }
 }
 
 TEST(Config, SyntaxErrorNamesFileAndLine) {

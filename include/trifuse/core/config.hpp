@@ -80,6 +80,12 @@ struct is_eigen_vector : std::false_type {};
 template <int N>
 struct is_eigen_vector<Eigen::Matrix<double, N, 1>> : std::true_type {};
 
+/// A fixed-size matrix with more than one column: written as a sequence of rows.
+template <class T>
+struct is_eigen_matrix : std::false_type {};
+template <int R, int C>
+struct is_eigen_matrix<Eigen::Matrix<double, R, C>> : std::bool_constant<(R > 0 && C > 1)> {};
+
 template <class T>
 struct fixed_size;
 template <class T, std::size_t N>
@@ -177,12 +183,24 @@ class Reader {
       value = std::move(out);
     } else if constexpr (detail::is_std_array<T>::value || detail::is_eigen_vector<T>::value) {
       constexpr std::size_t N = detail::fixed_size<T>::value;
+      using Element = std::decay_t<decltype(value[0])>;
       if (!n.IsSequence() || n.size() != N) {
-        problem(n, path, "expected a sequence of " + std::to_string(N) + " numbers, got " +
-                             detail::describe_node(n));
+        problem(n, path, "expected a sequence of " + std::to_string(N) +
+                             (std::is_arithmetic_v<Element> ? " numbers" : " items") + ", got " + detail::describe_node(n));
         return;
       }
-      for (std::size_t i = 0; i < N; ++i) read_scalar(n[i], path + "[" + std::to_string(i) + "]", value[i]);
+      for (std::size_t i = 0; i < N; ++i) read_value(n[i], path + "[" + std::to_string(i) + "]", value[i]);
+    } else if constexpr (detail::is_eigen_matrix<T>::value) {
+      if (!n.IsSequence() || n.size() != static_cast<std::size_t>(T::RowsAtCompileTime)) {
+        problem(n, path, "expected " + std::to_string(T::RowsAtCompileTime) + " rows of " +
+                             std::to_string(T::ColsAtCompileTime) + " numbers, got " + detail::describe_node(n));
+        return;
+      }
+      for (int r = 0; r < T::RowsAtCompileTime; ++r) {
+        Eigen::Matrix<double, T::ColsAtCompileTime, 1> row = value.row(r).transpose();
+        read_value(n[static_cast<std::size_t>(r)], path + "[" + std::to_string(r) + "]", row);
+        value.row(r) = row.transpose();
+      }
     } else if constexpr (detail::is_string_map<T>::value) {
       if (!n.IsMap()) {
         problem(n, path, "expected a mapping, got " + detail::describe_node(n));
@@ -298,6 +316,11 @@ class Writer {
       for (int i = 0; i < value.size(); ++i) seq.push_back(encode(value[i]));
       seq.SetStyle(YAML::EmitterStyle::Flow);
       return seq;
+    } else if constexpr (detail::is_eigen_matrix<T>::value) {
+      YAML::Node rows(YAML::NodeType::Sequence);
+      for (int r = 0; r < T::RowsAtCompileTime; ++r)
+        rows.push_back(encode(Eigen::Matrix<double, T::ColsAtCompileTime, 1>(value.row(r).transpose())));
+      return rows;
     } else if constexpr (detail::is_string_map<T>::value) {
       YAML::Node map(YAML::NodeType::Map);
       for (const auto& [k, v] : value) map[k] = encode(v);
