@@ -53,4 +53,6 @@ Estimate Estimator::estimate(const Observation& obs) {
   return e;
 }
 
+YAML::Node Estimator::fitted_config(const std::string& /*dir*/) const { return YAML::Node(); }
+
 }  // namespace trifuse

@@ -1,5 +1,7 @@
 #include "trifuse/core/estimator_registry.hpp"
 
+#include <filesystem>
+
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
 
@@ -34,6 +36,7 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
                                                      std::shared_ptr<FitMemo> fit_memo) const {
   const std::string where = config::location(source, node) + ": " + (path.empty() ? "(root)" : path);
   if (!node.IsMap()) throw ConfigError({where + ": expected a mapping with a 'type' key"});
+  if (!node["type"].IsDefined() && node["file"].IsDefined()) return create_saved(node, rig, source, path, std::move(fit_memo));
   const YAML::Node type_node = node["type"];
   if (!type_node.IsDefined() || !type_node.IsScalar())
     throw ConfigError({where + ": missing key 'type'"});
@@ -66,6 +69,53 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
   spec.registry = this;
   spec.fit_memo = std::move(fit_memo);
   return it->second.factory(spec);
+}
+
+std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& node, const SensorRig& rig,
+                                                           const std::string& source, const std::string& path,
+                                                           std::shared_ptr<FitMemo> fit_memo) const {
+  const std::string prefix = path.empty() ? "" : path + ".";
+  for (const auto& kv : node) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
+    if (key != "file" && key != "name")
+      throw ConfigError({config::location(source, kv.first) + ": " + prefix + key +
+                         ": unknown key (a saved estimator takes only `file` and `name`)"});
+  }
+  const YAML::Node file = node["file"], name = node["name"];
+  if (!file.IsScalar() || file.Scalar().empty())
+    throw ConfigError({config::location(source, file) + ": " + prefix + "file: expected a path, got " +
+                       config::detail::describe_node(file)});
+  if (name.IsDefined() && !name.IsScalar())
+    throw ConfigError({config::location(source, name) + ": " + prefix + "name: expected a string, got " +
+                       config::detail::describe_node(name)});
+  namespace fs = std::filesystem;
+  fs::path p(file.Scalar());
+  if (p.is_relative() && fs::path(source).has_parent_path()) p = fs::path(source).parent_path() / p;
+  const std::string saved = p.lexically_normal().string();
+  thread_local int depth = 0;  // saved configs naming saved configs: stop a cycle
+  if (depth >= 8)
+    throw ConfigError({config::location(source, file) + ": " + prefix + "file: saved estimators nest more than 8 deep"});
+  ++depth;
+  struct Leave {
+    ~Leave() { --depth; }
+  } leave;
+  YAML::Node loaded = config::load_file(saved);
+  if (!loaded.IsMap() || !loaded["type"].IsDefined())
+    throw ConfigError({saved + ": expected an estimator config {type: ..., ...} (saved by trifuse fit)"});
+  if (name.IsDefined()) loaded["name"] = name.Scalar();
+  return create(loaded, rig, saved, "", std::move(fit_memo));
+}
+
+YAML::Node estimator_config(const std::string& type, const std::string& name, const YAML::Node& options) {
+  YAML::Node n(YAML::NodeType::Map);
+  n["type"] = type;
+  n["name"] = name;
+  if (options.IsMap())
+    for (const auto& kv : options) {
+      const std::string key = kv.first.Scalar();
+      if (key != "type" && key != "name") n[key] = kv.second;
+    }
+  return n;
 }
 
 }  // namespace trifuse

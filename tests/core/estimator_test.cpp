@@ -1,6 +1,11 @@
 // The Estimator base class's contract and the registry.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/estimator_registry.hpp"
 
@@ -177,6 +182,76 @@ TEST(EstimatorRegistry, UnknownTypeAndBadOptionsNameTheKey) {
   EXPECT_THROW(reg.create(config::load_string("name: x\n", "exp.yaml"), rig, "exp.yaml"), ConfigError);
   EstimatorRegistry dup = make_registry();
   EXPECT_THROW(dup.add("range_centroid", "", nullptr), ConfigError);
+}
+
+// A directory for one test, removed at its end.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path = std::filesystem::temp_directory_path() /
+           ("trifuse_core_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path / "saved");
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream((path / name).string()) << text;
+    return (path / name).string();
+  }
+};
+
+TEST(EstimatorRegistry, BuildsASavedEstimatorFromItsFileRelativeToTheConfigThatNamesIt) {
+  const auto reg = make_registry();
+  const SensorRig rig = SensorRig::paper_default();
+  const ScratchDir dir;
+  dir.write("saved/estimator.yaml", "# saved by trifuse fit\ntype: range_centroid\nname: fitted\nscale: 2\n");
+  const std::string experiment = (dir.path / "exp.yaml").string();
+  auto saved = reg.create(config::load_string("file: saved/estimator.yaml\n", experiment), rig, experiment, "estimators[0]");
+  auto direct = reg.create(config::load_string("type: range_centroid\nscale: 2\n", "exp.yaml"), rig, "exp.yaml");
+  auto other = reg.create(config::load_string("type: range_centroid\n", "exp.yaml"), rig, "exp.yaml");
+  EXPECT_EQ(saved->name(), "fitted");
+  const Observation obs = with_ranges({1.0, 1.1, 1.2, 1.3});
+  EXPECT_EQ(saved->estimate(obs).position_world_m, direct->estimate(obs).position_world_m);
+  EXPECT_NE(saved->estimate(obs).position_world_m, other->estimate(obs).position_world_m);
+  auto renamed = reg.create(config::load_string("{file: saved/estimator.yaml, name: again}", experiment), rig, experiment);
+  EXPECT_EQ(renamed->name(), "again");
+}
+
+TEST(EstimatorRegistry, ASavedEstimatorThatIsMissingBrokenOrGivenOtherKeysIsAConfigErrorNamingIt) {
+  const auto reg = make_registry();
+  const SensorRig rig = SensorRig::paper_default();
+  const ScratchDir dir;
+  const std::string experiment = (dir.path / "exp.yaml").string();
+  auto error_of = [&](const std::string& node) {
+    try {
+      reg.create(config::load_string(node, experiment), rig, experiment, "estimators[2]");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("{file: nowhere.yaml}").find("nowhere.yaml"), std::string::npos) << error_of("{file: nowhere.yaml}");
+  dir.write("list.yaml", "[1, 2]\n");
+  EXPECT_NE(error_of("{file: list.yaml}").find("list.yaml: expected an estimator config"), std::string::npos)
+      << error_of("{file: list.yaml}");
+  EXPECT_NE(error_of("{file: list.yaml, scale: 3}").find("estimators[2].scale: unknown key"), std::string::npos)
+      << error_of("{file: list.yaml, scale: 3}");
+  EXPECT_NE(error_of("{file: [a]}").find("estimators[2].file: expected a path"), std::string::npos);
+  dir.write("bad.yaml", "type: range_centroid\nscale: -1\n");
+  EXPECT_NE(error_of("{file: bad.yaml}").find("scale: must be > 0"), std::string::npos) << error_of("{file: bad.yaml}");
+  dir.write("reference.yaml", "file: reference.yaml\n");  // a saved config is an estimator, not a reference
+  EXPECT_NE(error_of("{file: reference.yaml}").find("expected an estimator config"), std::string::npos)
+      << error_of("{file: reference.yaml}");
+}
+
+TEST(Estimator, AnEstimatorThatDoesNotSayHowToSaveItselfReturnsANullConfig) {
+  const SensorRig rig = SensorRig::paper_default();
+  RangeCentroid e("c", {}, rig);
+  EXPECT_TRUE(e.fitted_config("/nonexistent").IsNull());
 }
 
 TEST(Modalities, SetOperations) {

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "trifuse/core/estimate.hpp"
 #include "trifuse/core/labelled_source.hpp"
 #include "trifuse/core/modality.hpp"
@@ -60,6 +62,13 @@ class Estimator {
   virtual PressureWindowShape pressure_window() const { return {}; }
   /// Forgets any temporal state (filters, tracks) before a new sequence.
   virtual void reset() {}
+  /// This estimator as it stands (fitted or not) as an estimator config: the mapping
+  /// {type, name, ...options} that EstimatorRegistry::create builds into an estimator giving the
+  /// same estimates, whose fit() keeps what this one learned (`trifuse fit` saves it; vehicle
+  /// software loads it instead of fitting). Files the options name (a network's weights) are
+  /// written into `dir`, and named relative to a config saved there. A null node (the default)
+  /// means this estimator cannot be saved so: build it from its config and fit it again.
+  virtual YAML::Node fitted_config(const std::string& dir) const;
 
  protected:
   virtual Estimate estimate_impl(const Observation& obs) = 0;

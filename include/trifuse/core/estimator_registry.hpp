@@ -52,7 +52,9 @@ class EstimatorRegistry {
   std::vector<std::string> types() const;
   std::string description(const std::string& type) const;
 
-  /// Builds the estimator the node describes: `{type: T, name: N (optional), ...options}`.
+  /// Builds the estimator the node describes: `{type: T, name: N (optional), ...options}`, or
+  /// `{file: PATH, name: N (optional)}`, an estimator config saved by `trifuse fit` (PATH is
+  /// relative to `source`'s directory; N renames it).
   /// Throws ConfigError naming the file and key path when `type` is missing or unknown (the
   /// message lists the known types) or when the factory rejects the options.
   /// `fit_memo` reaches the strategies' members, so that a member configured like an estimator
@@ -61,11 +63,17 @@ class EstimatorRegistry {
                                     const std::string& path = "", std::shared_ptr<FitMemo> fit_memo = nullptr) const;
 
  private:
+  std::unique_ptr<Estimator> create_saved(const YAML::Node& node, const SensorRig& rig, const std::string& source,
+                                          const std::string& path, std::shared_ptr<FitMemo> fit_memo) const;
   struct Entry {
     std::string description;
     Factory factory;
   };
   std::map<std::string, Entry> entries_;
 };
+
+/// The estimator config `{type, name, ...options}` (`type` and `name` first; `options` is a
+/// mapping), as Estimator::fitted_config returns it.
+YAML::Node estimator_config(const std::string& type, const std::string& name, const YAML::Node& options);
 
 }  // namespace trifuse
