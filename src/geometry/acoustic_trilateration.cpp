@@ -65,6 +65,36 @@ std::vector<Problem> AcousticNoiseOptions::validate() const {
   return p.take();
 }
 
+std::vector<Problem> AcousticCalibration::validate() const {
+  Problems p;
+  auto finite = [&](const std::vector<double>& v, const std::string& key) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      p.require(std::isfinite(v[i]), key + "[" + std::to_string(i) + "]", "must be finite (got " + format_number(v[i]) + ")");
+  };
+  auto positive = [&](const std::vector<double>& v, const std::string& key) {
+    p.require(!v.empty(), key, "must list one value per range band");
+    for (std::size_t i = 0; i < v.size(); ++i)
+      p.require(std::isfinite(v[i]) && v[i] > 0, key + "[" + std::to_string(i) + "]",
+                "must be > 0 (got " + format_number(v[i]) + ")");
+  };
+  finite(ranger_bias_m, "ranger_bias_m");
+  p.require(std::isfinite(post_bias_m), "post_bias_m", "must be finite (got " + format_number(post_bias_m) + ")");
+  p.require(!aspect_offset_m.empty(), "aspect_offset_m", "must list at least one aspect bin");
+  finite(aspect_offset_m, "aspect_offset_m");
+  for (std::size_t i = 0; i < local_offsets.size(); ++i) {
+    const LocalEchoOffset& o = local_offsets[i];
+    p.require(o.ranger >= 0 && o.heading_index >= 0 && std::isfinite(o.x_m) && std::isfinite(o.y_m) &&
+                  std::isfinite(o.offset_m),
+              "local_offsets[" + std::to_string(i) + "]", "needs ranger and heading_index >= 0 and finite x_m, y_m, offset_m");
+  }
+  p.nested("noise", noise.validate());
+  positive(covariance_scale, "covariance_scale");
+  p.require(std::isfinite(covariance_scale_two_beams) && covariance_scale_two_beams > 0, "covariance_scale_two_beams",
+            "must be > 0 (got " + format_number(covariance_scale_two_beams) + ")");
+  positive(heading_temperature, "heading_temperature");
+  return p.take();
+}
+
 std::vector<Problem> AcousticTrilaterationOptions::validate() const {
   Problems p;
   p.nested("hull", hull.validate());
@@ -120,6 +150,22 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
             "must be > 0 (got " + format_number(heading_temperature) + ")");
   p.require(!std::isnan(heading_prune_cost) && heading_prune_cost >= 0, "heading_prune_cost",
             "must be >= 0 (inf: refine every heading) (got " + format_number(heading_prune_cost) + ")");
+  if (calibration) {
+    p.nested("calibration", calibration->validate());
+    const std::size_t bands = covariance_range_edges_m.size() + 1;
+    const auto per_band = [&](std::size_t n, const char* key, bool one_allowed) {
+      p.require(n == bands || (one_allowed && n == 1), std::string("calibration.") + key,
+                "must list " + std::to_string(bands) + " values, one per band of covariance_range_edges_m (got " +
+                    std::to_string(n) + ")");
+    };
+    per_band(calibration->covariance_scale.size(), "covariance_scale", true);
+    per_band(calibration->heading_temperature.size(), "heading_temperature", false);
+    if (!calibration->heading_decisions.empty()) per_band(calibration->heading_decisions.size(), "heading_decisions", false);
+    for (std::size_t i = 0; i < calibration->local_offsets.size(); ++i)
+      p.require(calibration->local_offsets[i].heading_index < static_cast<int>(heading_hypotheses_deg.size()),
+                "calibration.local_offsets[" + std::to_string(i) + "].heading_index",
+                "must index heading_hypotheses_deg (" + std::to_string(heading_hypotheses_deg.size()) + " headings)");
+  }
   return p.take();
 }
 
@@ -141,10 +187,27 @@ AcousticTrilateration::AcousticTrilateration(std::string name, const SensorRig& 
   std::vector<std::string> problems;
   for (const auto& p : options_.validate()) problems.push_back(name_ + ": " + p.to_string());
   if (rig.rangers.empty()) problems.push_back(name_ + ": the rig has no rangers");
+  const auto& cal = options_.calibration;
+  for (std::size_t i = 0; cal && i < cal->local_offsets.size(); ++i)
+    if (cal->local_offsets[i].ranger >= static_cast<int>(rig.rangers.size()))
+      problems.push_back(name_ + ": calibration.local_offsets[" + std::to_string(i) + "].ranger: the rig has " +
+                         std::to_string(rig.rangers.size()) + " rangers");
+  if (cal && cal->ranger_bias_m.size() != rig.rangers.size())
+    problems.push_back(name_ + ": calibration.ranger_bias_m: must list one bias per ranger of the rig (" +
+                       std::to_string(rig.rangers.size()) + "), got " + std::to_string(cal->ranger_bias_m.size()));
   if (!problems.empty()) throw ConfigError(problems);
   const EnvironmentMap map = EnvironmentMap::from_pool(options_.environment_map);
-  state_ = std::make_shared<State>(State{AcousticEchoModel(rig, options_, map),
-                                         default_calibration(options_, rig.rangers.size())});
+  AcousticCalibration start = cal ? *cal : default_calibration(options_, rig.rangers.size());
+  std::stable_sort(start.local_offsets.begin(), start.local_offsets.end(), local_offset_key_less);
+  options_.calibration.reset();  // the state holds it; fitted_config() writes it back
+  state_ = std::make_shared<State>(State{AcousticEchoModel(rig, options_, map), std::move(start)});
+}
+
+YAML::Node AcousticTrilateration::fitted_config(const std::string& /*dir*/) const {
+  AcousticTrilaterationOptions o = options_;
+  o.calibrate = false;
+  o.calibration = state_->calibration;
+  return estimator_config("acoustic_trilateration", name_, config::to_yaml(o));
 }
 
 AcousticTrilateration::~AcousticTrilateration() = default;

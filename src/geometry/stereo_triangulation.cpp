@@ -100,6 +100,32 @@ std::vector<Problem> StereoTriangulationOptions::validate() const {
   p.nested("foreground", foreground.validate());
   p.nested("cluster", cluster.validate());
   p.nested("error_model", error_model.validate());
+  if (calibration) p.nested("calibration", calibration->validate());
+  return p.take();
+}
+
+std::vector<Problem> StereoCalibration::validate() const {
+  Problems p;
+  for (int k = 0; k < 3; ++k) {
+    const std::string i = "[" + std::to_string(k) + "]";
+    p.require(offset_a_m[k].allFinite(), "offset_a_m" + i, "must be finite");
+    p.require(offset_b[k].allFinite(), "offset_b" + i, "must be finite");
+    p.require(feature_mean[k].allFinite(), "feature_mean" + i, "must be finite");
+    const Eigen::Matrix4d& c = feature_cov[k];
+    const bool spd = c.allFinite() && (c - c.transpose()).norm() <= 1e-9 * (1.0 + c.norm()) &&
+                     Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(c).eigenvalues().minCoeff() > 0;
+    p.require(spd, "feature_cov" + i, "must be a finite symmetric positive-definite 4x4 matrix");
+    p.require(std::isfinite(post_angle_mean_rad[k]), "post_angle_mean_rad" + i, "must be finite");
+    p.require(std::isfinite(post_angle_sd_rad[k]) && post_angle_sd_rad[k] > 0, "post_angle_sd_rad" + i, "must be > 0");
+  }
+  p.require(std::isfinite(post_outlier_share) && post_outlier_share >= 0 && post_outlier_share < 1, "post_outlier_share",
+            "must be in [0, 1)");
+  for (const auto& [key, value] : {std::pair<const char*, double>{"disparity_sigma_px", disparity_sigma_px},
+                                   {"lateral_sigma_px", lateral_sigma_px},
+                                   {"model_sigma_m", model_sigma_m},
+                                   {"truncated_sigma_m", truncated_sigma_m},
+                                   {"scale", scale}})
+    p.require(std::isfinite(value) && value > 0, key, "must be > 0 (got " + format_number(value) + ")");
   return p.take();
 }
 
@@ -108,7 +134,16 @@ StereoTriangulation::StereoTriangulation(std::string name, StereoTriangulationOp
       options_(std::move(options)),
       rig_(rig),
       pipeline_(std::make_unique<StereoPipeline>(rig_, options_)),
-      calibration_(StereoCalibration::defaults(options_.error_model)) {}
+      calibration_(options_.calibration ? *options_.calibration : StereoCalibration::defaults(options_.error_model)) {
+  options_.calibration.reset();  // calibration_ holds it; fitted_config() writes it back
+}
+
+YAML::Node StereoTriangulation::fitted_config(const std::string& /*dir*/) const {
+  StereoTriangulationOptions o = options_;
+  o.error_model.calibrate = false;
+  o.calibration = calibration_;
+  return estimator_config("stereo_triangulation", name_, config::to_yaml(o));
+}
 
 StereoTriangulation::~StereoTriangulation() = default;
 

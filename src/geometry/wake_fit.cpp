@@ -145,6 +145,12 @@ WakeFitEstimator::WakeFitEstimator(std::string name, WakeFitOptions options, con
 
 std::unique_ptr<Estimator> WakeFitEstimator::clone() const { return std::make_unique<WakeFitEstimator>(*this); }
 
+YAML::Node WakeFitEstimator::fitted_config(const std::string& /*dir*/) const {
+  WakeFitOptions o = options_;
+  o.calibrate = false;  // every value fit() sets is an option
+  return estimator_config("wake_fit", name(), config::to_yaml(o));
+}
+
 double WakeFitEstimator::detection_statistic(const PressureWindow& window) const {
   wake::WindowFeatures f;
   if (!wake::window_features(window, geometry_->ports.size(), options_, f).empty())

@@ -341,5 +341,41 @@ TEST(AcousticTrilateration, RegistryBuildsItFromYamlAndRejectsUnknownKeys) {
   EXPECT_THROW(registry.create(YAML::Load("{type: acoustic_trilateration, los: huber}"), rig, "test.yaml"), ConfigError);
 }
 
+// A saved calibration (trifuse fit) that does not fit the options' bands and hypotheses or the
+// rig's rangers is refused with every problem named.
+TEST(AcousticTrilateration, ASavedCalibrationThatDoesNotFitTheOptionsOrTheRigIsRefusedNamingEachKey) {
+  const SensorRig rig = SensorRig::paper_default();
+  AcousticTrilaterationOptions o;
+  AcousticCalibration c;
+  c.ranger_bias_m = {0.0, 0.0, 0.0};          // the rig has 4 rangers
+  c.aspect_offset_m = {0.0};
+  c.covariance_scale = {1.0, 1.0};            // 3 bands
+  c.heading_temperature = {2.0, 2.0, -1.0};   // not > 0
+  LocalEchoOffset l;
+  l.heading_index = 3;                        // 3 hypotheses
+  c.local_offsets = {l};
+  o.calibration = c;
+  try {
+    AcousticTrilateration e("acoustic", rig, o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    for (const char* key : {"calibration.covariance_scale", "calibration.heading_temperature[2]",
+                            "calibration.local_offsets[0].heading_index", "calibration.ranger_bias_m"})
+      EXPECT_NE(w.find(key), std::string::npos) << key << " in " << w;
+  }
+  c.ranger_bias_m.assign(4, 0.001);
+  c.covariance_scale = {1.0, 2.0, 3.0};
+  c.heading_temperature = {2.0, 2.0, 2.0};
+  c.local_offsets.clear();
+  o.calibration = c;
+  const AcousticTrilateration e("acoustic", rig, o);
+  EXPECT_EQ(e.calibration().covariance_scale, c.covariance_scale);
+  EXPECT_EQ(e.calibration().ranger_bias_m, c.ranger_bias_m);
+  const YAML::Node saved = e.fitted_config("");
+  EXPECT_EQ(saved["calibrate"].as<bool>(), false);
+  EXPECT_EQ(saved["calibration"]["covariance_scale"][2].as<double>(), 3.0);
+}
+
 }  // namespace
 }  // namespace trifuse::geometry

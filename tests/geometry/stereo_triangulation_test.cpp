@@ -217,6 +217,51 @@ TEST(StereoTriangulation, CloneGivesTheSameEstimate) {
   EXPECT_EQ(a.position_world_m, b.position_world_m);
 }
 
+// A calibration given in the options (as trifuse fit saves one) is the one estimate() uses, and
+// fitted_config() writes it back, every value exact, with calibration off.
+TEST(StereoTriangulation, ACalibrationInTheOptionsIsUsedAndFittedConfigWritesItBack) {
+  const SensorRig rig = test_rig();
+  StereoTriangulationOptions o = test_options();
+  StereoCalibration c = StereoCalibration::defaults(o.error_model);
+  c.scale = 4.0;
+  c.offset_a_m[1] = Eigen::Vector2d(0.0125, -0.0375);
+  c.feature_cov[2](0, 1) = c.feature_cov[2](1, 0) = 0.01;
+  c.post_angle_sd_rad = {0.1, 0.2, 0.3};
+  c.fitted = true;
+  o.calibration = c;
+  StereoTriangulation given("stereo", o, rig);
+  StereoTriangulation plain("stereo", test_options(), rig);
+  const Observation obs = pair(rig, Box{});
+  const Estimate a = given.estimate(obs), b = plain.estimate(obs);
+  ASSERT_TRUE(a.valid && b.valid);
+  // Four times the covariance (to the offset's small shift of the depth it is taken at).
+  EXPECT_NEAR(a.covariance_m2(0, 0), 4.0 * b.covariance_m2(0, 0), 0.01 * 4.0 * b.covariance_m2(0, 0));
+
+  YAML::Node saved = given.fitted_config("");
+  EXPECT_EQ(saved["type"].as<std::string>(), "stereo_triangulation");
+  saved.remove("type");
+  saved.remove("name");
+  const auto back = config::load<StereoTriangulationOptions>(saved, "saved");
+  EXPECT_FALSE(back.error_model.calibrate);
+  ASSERT_TRUE(back.calibration.has_value());
+  EXPECT_EQ(back.calibration->offset_a_m[1], c.offset_a_m[1]);
+  EXPECT_EQ(back.calibration->feature_cov[2], c.feature_cov[2]);
+  EXPECT_EQ(back.calibration->post_angle_sd_rad, c.post_angle_sd_rad);
+  EXPECT_EQ(back.calibration->scale, 4.0);
+  EXPECT_TRUE(back.calibration->fitted);
+
+  saved["calibration"]["feature_cov"][0][1][0] = 5.0;  // no longer symmetric
+  saved["calibration"]["scale"] = -1.0;
+  try {
+    config::load<StereoTriangulationOptions>(saved, "saved");
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("calibration.feature_cov[0]"), std::string::npos) << w;
+    EXPECT_NE(w.find("calibration.scale"), std::string::npos) << w;
+  }
+}
+
 // The calibration learns a known offset per action and an error model that covers the residuals.
 TEST(StereoCalibration, LearnsOffsetsAndAnHonestScale) {
   std::vector<CalibrationSample> samples;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,71 @@ struct AcousticNoiseOptions {
     v("sigma_floor_m", sigma_floor_m, "range noise SD at zero range [m]");
     v("sigma_per_m", sigma_per_m, "growth of the range noise SD per metre of range");
     v("model_error_m", model_error_m, "SD of the hull model's error, added in quadrature [m]");
+  }
+};
+
+/// One calibrated local echo offset: what the echoes of one ranger off one kind of part (body or
+/// post) read beyond the model for a leader at (x, y) with one of the heading hypotheses.
+struct LocalEchoOffset {
+  int ranger = 0;
+  int heading_index = 0;  ///< index into heading_hypotheses_deg
+  bool body = true;       ///< body (hull, thrusters) or frame post
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double offset_m = 0.0;  ///< median residual after the global corrections
+  std::size_t count = 0;  ///< training echoes behind it
+
+  template <class V>
+  void fields(V& v) {
+    v("ranger", ranger, "ranger index (rig order)");
+    v("heading_index", heading_index, "index into heading_hypotheses_deg");
+    v("body", body, "an echo off the body (true) or a frame post (false)");
+    v("x_m", x_m, "where the leader stood [m]");
+    v("y_m", y_m, "where the leader stood [m]");
+    v("offset_m", offset_m, "median residual after the global corrections [m]");
+    v("count", count, "training echoes behind it");
+  }
+};
+
+/// The order of AcousticCalibration::local_offsets: by ranger, heading index, then body first.
+inline bool local_offset_key_less(const LocalEchoOffset& a, const LocalEchoOffset& b) {
+  if (a.ranger != b.ranger) return a.ranger < b.ranger;
+  if (a.heading_index != b.heading_index) return a.heading_index < b.heading_index;
+  return a.body && !b.body;
+}
+
+/// What fit() learned (or the defaults before it ran).
+struct AcousticCalibration {
+  std::vector<double> ranger_bias_m;      ///< per ranger (rig order): mean reading - model, body echoes
+  double post_bias_m = 0.0;               ///< the same for post echoes
+  std::vector<double> aspect_offset_m;    ///< per aspect bin: offset of the body echo beyond the model
+  std::vector<LocalEchoOffset> local_offsets;  ///< kernel-smoothed over position; sorted by local_offset_key_less
+  AcousticNoiseOptions noise;             ///< calibrated noise model
+  /// Multiplies the solver's covariance, per band of the leader's range from the head
+  /// (covariance_range_edges_m), where three or more beams hear the leader.
+  std::vector<double> covariance_scale = {1.0};
+  double covariance_scale_two_beams = 1.0;  ///< the same where only two beams hear the leader
+  /// The temperature of the heading posterior per range band of the best seed (the bands of
+  /// covariance_scale; the options' heading_temperature until fit() calibrates them).
+  std::vector<double> heading_temperature = {2.0};
+  std::vector<std::size_t> heading_decisions;  ///< per band: training frames its temperature was fitted on
+  std::size_t echoes_used = 0;            ///< training echoes the calibration rests on
+
+  /// Every problem of the values alone (finite, positive where they scale); the options check
+  /// the sizes against the bands and hypotheses, the estimator against the rig.
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("ranger_bias_m", ranger_bias_m, "per ranger: mean body-echo reading minus the model [m]");
+    v("post_bias_m", post_bias_m, "the same for post echoes [m]");
+    v("aspect_offset_m", aspect_offset_m, "per aspect bin over 0..90 deg: body-echo offset beyond the model [m]");
+    v("local_offsets", local_offsets, "offsets by ranger, heading and where the leader stood");
+    v("noise", noise, "calibrated range noise model");
+    v("covariance_scale", covariance_scale, "covariance factor per range band (3 or more beams)");
+    v("covariance_scale_two_beams", covariance_scale_two_beams, "covariance factor where two beams hear the leader");
+    v("heading_temperature", heading_temperature, "heading posterior temperature per range band");
+    v("heading_decisions", heading_decisions, "per band: training frames its temperature was fitted on");
+    v("echoes_used", echoes_used, "training echoes the calibration rests on");
   }
 };
 
@@ -79,6 +145,9 @@ struct AcousticTrilaterationOptions {
   /// fit(), without calibration, and in a band where fewer than 10 training frames decide.
   double heading_temperature = 2.0;
   bool calibrate_heading_temperature = true;  ///< fit() calibrates heading_temperature
+  /// What fit() learned, as `trifuse fit` saves it (with calibrate: false); absent: the
+  /// uncalibrated defaults above until fit() runs.
+  std::optional<AcousticCalibration> calibration;
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -120,44 +189,8 @@ struct AcousticTrilaterationOptions {
       "divides the heading hypotheses' score differences before their posterior weights (1: as modelled; fit() calibrates it)");
     v("calibrate_heading_temperature", calibrate_heading_temperature,
       "fit() sets heading_temperature to the one that maximizes the likelihood of the training headings");
+    v("calibration", calibration, "what fit() learned (trifuse fit saves it); absent: uncalibrated until fit()");
   }
-};
-
-/// One calibrated local echo offset: what the echoes of one ranger off one kind of part (body or
-/// post) read beyond the model for a leader at (x, y) with one of the heading hypotheses.
-struct LocalEchoOffset {
-  int ranger = 0;
-  int heading_index = 0;  ///< index into heading_hypotheses_deg
-  bool body = true;       ///< body (hull, thrusters) or frame post
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double offset_m = 0.0;  ///< median residual after the global corrections
-  std::size_t count = 0;
-};
-
-/// The order of AcousticCalibration::local_offsets: by ranger, heading index, then body first.
-inline bool local_offset_key_less(const LocalEchoOffset& a, const LocalEchoOffset& b) {
-  if (a.ranger != b.ranger) return a.ranger < b.ranger;
-  if (a.heading_index != b.heading_index) return a.heading_index < b.heading_index;
-  return a.body && !b.body;
-}
-
-/// What fit() learned (or the defaults before it ran).
-struct AcousticCalibration {
-  std::vector<double> ranger_bias_m;      ///< per ranger (rig order): mean reading - model, body echoes
-  double post_bias_m = 0.0;               ///< the same for post echoes
-  std::vector<double> aspect_offset_m;    ///< per aspect bin: offset of the body echo beyond the model
-  std::vector<LocalEchoOffset> local_offsets;  ///< kernel-smoothed over position; sorted by local_offset_key_less
-  AcousticNoiseOptions noise;             ///< calibrated noise model
-  /// Multiplies the solver's covariance, per band of the leader's range from the head
-  /// (covariance_range_edges_m), where three or more beams hear the leader.
-  std::vector<double> covariance_scale = {1.0};
-  double covariance_scale_two_beams = 1.0;  ///< the same where only two beams hear the leader
-  /// The temperature of the heading posterior per range band of the best seed (the bands of
-  /// covariance_scale; the options' heading_temperature until fit() calibrates them).
-  std::vector<double> heading_temperature = {2.0};
-  std::vector<std::size_t> heading_decisions;  ///< per band: training frames its temperature was fitted on
-  std::size_t echoes_used = 0;            ///< training echoes the calibration rests on
 };
 
 class AcousticTrilateration : public Estimator {
@@ -171,6 +204,8 @@ class AcousticTrilateration : public Estimator {
   Modalities required() const override { return Modality::kAcoustic; }
   void fit(const LabelledSource& train) override;
   std::unique_ptr<Estimator> clone() const override;
+  /// The options with the calibration in place and calibrate: false.
+  YAML::Node fitted_config(const std::string& dir) const override;
 
   const AcousticTrilaterationOptions& options() const { return options_; }
   const AcousticCalibration& calibration() const;

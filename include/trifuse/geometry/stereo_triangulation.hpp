@@ -23,6 +23,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -177,23 +178,6 @@ struct StereoErrorModelOptions {
   }
 };
 
-/// Everything stereo_triangulation reads from its config node.
-struct StereoTriangulationOptions {
-  StereoMatchingOptions matching;
-  StereoForegroundOptions foreground;
-  StereoClusterOptions cluster;
-  StereoErrorModelOptions error_model;
-
-  std::vector<Problem> validate() const;
-  template <class V>
-  void fields(V& v) {
-    v("matching", matching, "rectification and SGBM");
-    v("foreground", foreground, "background subtraction and crop");
-    v("cluster", cluster, "filtering, clustering, target choice");
-    v("error_model", error_model, "stereo error model and its calibration");
-  }
-};
-
 /// What fit() learns: per action, the offset from the cluster's centroid to the reference point,
 /// the class model of the shape features (horizontal anisotropy, lateral asymmetry), and the
 /// error model's sigmas.
@@ -219,6 +203,45 @@ struct StereoCalibration {
 
   /// Uncalibrated defaults: no offset, features from the ideal shapes.
   static StereoCalibration defaults(const StereoErrorModelOptions& o);
+  /// Every problem at once: finite values, positive sigmas and scale, SPD feature covariances.
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("offset_a_m", offset_a_m, "per action (L, S, R): reference point minus centroid at zero depth (lateral, depth) [m]");
+    v("offset_b", offset_b, "per action: growth of that offset per metre of depth");
+    v("feature_mean", feature_mean, "per action: mean of the orientation features");
+    v("feature_cov", feature_cov, "per action: covariance of the orientation features (rows)");
+    v("post_angle_mean_rad", post_angle_mean_rad, "per action: angle of the mount's post pair [rad]");
+    v("post_angle_sd_rad", post_angle_sd_rad, "per action: its SD [rad]");
+    v("post_outlier_share", post_outlier_share, "share of post angles no action explains");
+    v("disparity_sigma_px", disparity_sigma_px, "calibrated disparity error [px]");
+    v("lateral_sigma_px", lateral_sigma_px, "calibrated lateral image error [px]");
+    v("model_sigma_m", model_sigma_m, "calibrated isotropic model error [m]");
+    v("truncated_sigma_m", truncated_sigma_m, "extra term for a cluster at an image border [m]");
+    v("scale", scale, "covariance scale of the training coverage");
+    v("fitted", fitted, "fit() found enough clusters to learn from");
+  }
+};
+
+/// Everything stereo_triangulation reads from its config node.
+struct StereoTriangulationOptions {
+  StereoMatchingOptions matching;
+  StereoForegroundOptions foreground;
+  StereoClusterOptions cluster;
+  StereoErrorModelOptions error_model;
+  /// What fit() learned, as `trifuse fit` saves it (with error_model.calibrate: false); absent:
+  /// the error model's priors until fit() runs.
+  std::optional<StereoCalibration> calibration;
+
+  std::vector<Problem> validate() const;
+  template <class V>
+  void fields(V& v) {
+    v("matching", matching, "rectification and SGBM");
+    v("foreground", foreground, "background subtraction and crop");
+    v("cluster", cluster, "filtering, clustering, target choice");
+    v("error_model", error_model, "stereo error model and its calibration");
+    v("calibration", calibration, "what fit() learned (trifuse fit saves it); absent: the priors until fit()");
+  }
 };
 
 class StereoPipeline;  // src/geometry/stereo_pipeline.hpp
@@ -235,6 +258,8 @@ class StereoTriangulation : public Estimator {
   Modalities required() const override { return Modality::kCamera; }
   void fit(const LabelledSource& train) override;
   std::unique_ptr<Estimator> clone() const override;
+  /// The options with the calibration in place and error_model.calibrate: false.
+  YAML::Node fitted_config(const std::string& dir) const override;
 
   const StereoTriangulationOptions& options() const { return options_; }
   const StereoCalibration& calibration() const { return calibration_; }

@@ -230,6 +230,8 @@ class WakeFitEstimator : public Estimator {
 
   /// The options with every calibrated value in place.
   const WakeFitOptions& calibrated() const { return options_; }
+  /// calibrated(), with calibrate: false.
+  YAML::Node fitted_config(const std::string& dir) const override;
   /// The detection statistic of a window and its threshold (NaN when the window is unusable).
   double detection_statistic(const PressureWindow& window) const;
   double detection_threshold() const;
