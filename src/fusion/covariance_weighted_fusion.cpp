@@ -69,6 +69,10 @@ std::unique_ptr<Estimator> CovarianceWeightedFusion::clone() const {
   return m ? std::unique_ptr<Estimator>(new CovarianceWeightedFusion(*this, std::move(m))) : nullptr;
 }
 
+YAML::Node CovarianceWeightedFusion::fitted_config(const std::string& dir) const {
+  return fitted_strategy("covariance_weighted", config::to_yaml(options_), "members", false, dir);
+}
+
 Estimate CovarianceWeightedFusion::fuse(const Observation& obs) {
   std::vector<std::pair<std::string, Estimate>> all;
   std::vector<WeightedPosition> items;

@@ -22,6 +22,10 @@ std::unique_ptr<Estimator> GatedFusion::clone() const {
   return m ? std::unique_ptr<Estimator>(new GatedFusion(*this, std::move(m))) : nullptr;
 }
 
+YAML::Node GatedFusion::fitted_config(const std::string& dir) const {
+  return fitted_strategy("gated", config::to_yaml(options_), "members", false, dir);
+}
+
 Estimate GatedFusion::fuse(const Observation& obs) {
   std::vector<std::pair<std::string, Estimate>> tried;
   for (std::size_t i = 0; i < members().size(); ++i) {

@@ -140,6 +140,13 @@ std::unique_ptr<Estimator> KalmanFusion::clone() const {
   return m ? std::unique_ptr<Estimator>(new KalmanFusion(*this, std::move(m))) : nullptr;
 }
 
+YAML::Node KalmanFusion::fitted_config(const std::string& dir) const {
+  KalmanFusionOptions o = options_;  // fraction and scale: the values in use
+  o.error_correlation.calibrate = false;
+  o.coverage_calibration.calibrate = false;
+  return fitted_strategy("kalman", config::to_yaml(o), "member", true, dir);
+}
+
 double KalmanFusion::timeout_after(Modalities m) const {
   double t = 0.0;
   if (m.contains(Modality::kCamera)) t = std::max(t, options_.timeouts.camera_s);

@@ -1,6 +1,7 @@
 #include "trifuse/fusion/member_fusion.hpp"
 
 #include "members.hpp"
+#include "trifuse/core/estimator_registry.hpp"
 
 namespace trifuse::fusion {
 
@@ -25,6 +26,14 @@ std::unique_ptr<Members> MemberFusion::clone_members() const {
   auto m = std::make_unique<Members>();
   if (!members_->clone_into(*m)) return nullptr;
   return m;
+}
+
+YAML::Node MemberFusion::fitted_strategy(const std::string& type, YAML::Node options, const std::string& members_key,
+                                         bool single, const std::string& dir) const {
+  const YAML::Node members = members_->fitted_configs(dir);
+  if (!members.IsSequence()) return YAML::Node();
+  options[members_key] = single ? members[0] : members;
+  return estimator_config(type, name_, options);
 }
 
 }  // namespace trifuse::fusion

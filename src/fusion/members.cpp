@@ -128,4 +128,14 @@ std::array<double, 3> combine_direction(const std::vector<std::array<double, 3>>
 double expected_d(const std::array<double, 3>& p) { return 0.5 * p[1] + p[2]; }
 
 
+YAML::Node Members::fitted_configs(const std::string& dir) const {
+  YAML::Node out(YAML::NodeType::Sequence);
+  for (const auto& e : list_) {
+    YAML::Node n = e->fitted_config(dir);
+    if (!n.IsMap()) return YAML::Node();
+    out.push_back(n);
+  }
+  return out;
+}
+
 }  // namespace trifuse::fusion

@@ -42,6 +42,8 @@ class Members {
   void reset();
   /// Copies of every member; false when one cannot be cloned.
   bool clone_into(Members& out) const;
+  /// Every member's Estimator::fitted_config(dir), as a sequence; null when one cannot be saved.
+  YAML::Node fitted_configs(const std::string& dir) const;
 
  private:
   std::vector<std::unique_ptr<Estimator>> list_;

@@ -1,6 +1,7 @@
 #include "trifuse/learned/learned_estimator.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "learned/checkpoint.hpp"
 #include "learned/trainer.hpp"
+#include "trifuse/core/atomic_file.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/core/sensor_health.hpp"
@@ -124,6 +126,7 @@ struct LearnedEstimator::Impl {
   TrimodalNet net{nullptr};
   ResidualCalibration calibration;
   std::string history_json = "[]";
+  CheckpointMeta meta;  ///< of the weights in `net` (what fitted_config() saves with them)
 
   void load(const std::string& path) {
     CheckpointFile file(path);
@@ -141,6 +144,7 @@ struct LearnedEstimator::Impl {
     n->eval();
     calibration = ResidualCalibration::from_yaml(meta.calibration_yaml, path);
     history_json = meta.history_json;
+    this->meta = meta;
     net = n;
   }
 };
@@ -233,8 +237,31 @@ void LearnedEstimator::fit(const LabelledSource& source) {
   meta.finished = true;
   if (!ckpt.empty()) save_checkpoint(ckpt, meta, net, nullptr, nullptr);
   m->history_json = meta.history_json;
+  m->meta = meta;
   m->net = net;
   impl_ = m;
+}
+
+YAML::Node LearnedEstimator::fitted_config(const std::string& dir) const {
+  const Impl& m = *impl_;
+  std::string stem = name_;
+  for (char& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  LearnedEstimatorOptions o = m.options;
+  // The architecture as resolved (model file and overrides), beside the config.
+  const std::string model_file = stem + ".model.yaml";
+  write_file_atomically((fs::path(dir) / model_file).string(), network_yaml(m.cfg));
+  o.model = model_file;
+  o.model_set.clear();
+  o.checkpoint_dir.clear();
+  o.resume = false;
+  o.checkpoint.clear();
+  if (m.net) {
+    o.checkpoint = stem + ".pt";
+    TrimodalNet net = m.net;
+    save_checkpoint((fs::path(dir) / o.checkpoint).string(), m.meta, net, nullptr, nullptr);
+  }
+  return estimator_config("learned_net", name_, config::to_yaml(o));
 }
 
 void LearnedEstimator::reset() { previous_image_.release(); }

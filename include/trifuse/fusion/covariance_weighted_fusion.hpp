@@ -48,6 +48,8 @@ class CovarianceWeightedFusion : public MemberFusion {
  public:
   CovarianceWeightedFusion(const EstimatorSpec& spec, CovarianceWeightedFusionOptions options);
   std::unique_ptr<Estimator> clone() const override;
+  /// The options with every member's fitted config in place.
+  YAML::Node fitted_config(const std::string& dir) const override;
 
  protected:
   Estimate fuse(const Observation& obs) override;

@@ -32,6 +32,8 @@ class GatedFusion : public MemberFusion {
  public:
   GatedFusion(const EstimatorSpec& spec, GatedFusionOptions options);
   std::unique_ptr<Estimator> clone() const override;
+  /// The options with every member's fitted config in place.
+  YAML::Node fitted_config(const std::string& dir) const override;
 
  protected:
   Estimate fuse(const Observation& obs) override;

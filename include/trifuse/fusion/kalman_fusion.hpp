@@ -120,6 +120,9 @@ class KalmanFusion : public MemberFusion {
   KalmanFusion(const EstimatorSpec& spec, KalmanFusionOptions options);
   void reset() override;
   std::unique_ptr<Estimator> clone() const override;
+  /// The options with the member's fitted config, and the bias fraction and covariance scale in
+  /// use with their calibration off.
+  YAML::Node fitted_config(const std::string& dir) const override;
   /// Fits the member, then runs it once over each training sequence: error_correlation.calibrate
   /// sets the bias fraction to the share of its normalized error common to a sequence, and then
   /// coverage_calibration.calibrate replays the filter over those estimates and sets its scale.

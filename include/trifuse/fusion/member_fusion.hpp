@@ -36,6 +36,11 @@ class MemberFusion : public Estimator {
   const Members& members() const { return *members_; }
   /// Copies of the members for clone(); nullptr when one of them cannot be cloned.
   std::unique_ptr<Members> clone_members() const;
+  /// The strategy's fitted config: `options` (its own, as a mapping) with the list under
+  /// `members_key` replaced by the members' fitted configs (a single mapping when `single`);
+  /// null when a member cannot be saved.
+  YAML::Node fitted_strategy(const std::string& type, YAML::Node options, const std::string& members_key, bool single,
+                             const std::string& dir) const;
 
  private:
   std::string name_;

@@ -104,6 +104,9 @@ class LearnedEstimator : public Estimator {
   /// then calibrates the covariance on the validation part.
   void fit(const LabelledSource& train) override;
   std::unique_ptr<Estimator> clone() const override;
+  /// The options with the resolved architecture written to `dir`/<name>.model.yaml and, once
+  /// trained, the weights and their calibration to `dir`/<name>.pt (as `checkpoint`).
+  YAML::Node fitted_config(const std::string& dir) const override;
   /// Forgets the previous frame (the frozen-camera check).
   void reset() override;
 
