@@ -5,6 +5,10 @@
 //
 // Here the observations come from a recorded (or simulated) dataset; on a vehicle they would be
 // assembled from the drivers: a stereo pair, the latest range of each ranger, a pressure window.
+// A vehicle does not fit at start-up: it loads an estimator `trifuse fit` saved, e.g.
+//   trifuse fit configs/experiments/geometric.yaml -e acoustic_trilateration --out out/fitted/acoustic
+// with `estimator: {file: out/fitted/acoustic/estimator.yaml}` (relative to this config) and
+// `fit_fraction: 0`.
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -24,12 +28,13 @@ struct EmbedConfig {
   double fit_fraction = 0.5;
   template <class V>
   void fields(V& v) {
-    v("estimator", estimator, "the estimator: {type: ..., ...options}");
+    v("estimator", estimator, "the estimator: {type: ..., ...options}, or {file: ...} saved by trifuse fit");
     v("fit_fraction", fit_fraction, "share of each case's first frames used to calibrate (0: none)");
   }
   std::vector<trifuse::Problem> validate() const {
     trifuse::Problems p;
-    p.require(estimator.IsMap() && estimator["type"].IsDefined(), "estimator", "must be a mapping with a type");
+    p.require(estimator.IsMap() && (estimator["type"].IsDefined() || estimator["file"].IsDefined()), "estimator",
+              "must be a mapping with a type, or {file: ...} naming an estimator saved by trifuse fit");
     p.require(fit_fraction >= 0 && fit_fraction < 1, "fit_fraction", "must be in [0, 1)");
     return p.take();
   }
@@ -49,7 +54,7 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> cases = dataset.case_ids();
     if (argc > 3) cases = {argv[3]};
-    // Calibrate once on the first frames of every case (a vehicle would load a calibration).
+    // Calibrate once on the first frames of every case (a saved estimator keeps its calibration).
     if (cfg.fit_fraction > 0) {
       std::vector<std::vector<std::size_t>> frames;
       for (const auto& id : dataset.case_ids()) {

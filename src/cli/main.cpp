@@ -1,4 +1,4 @@
-// The trifuse command: simulate, dataset check, train, bench, info, estimate.
+// The trifuse command: simulate, dataset check, train, fit, bench, info, estimate.
 #include <exception>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   trifuse::cli::add_info_command(app, exit_code);
   trifuse::cli::add_bench_command(app, exit_code);
   trifuse::cli::add_train_command(app, exit_code);
+  trifuse::cli::add_fit_command(app, exit_code);
   trifuse::cli::add_estimate_command(app, exit_code);
   // Logs go to stderr; stdout carries only a command's results (problem lines, YAML).
   spdlog::set_default_logger(spdlog::stderr_color_mt("trifuse"));

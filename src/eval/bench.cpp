@@ -96,7 +96,13 @@ FitRecord fit_into(const ExperimentConfig& cfg, const YAML::Node& node, const Pl
   const SensorRig& rig = q.test->reader->header().rig;
   const std::string path = "estimators[" + std::to_string(i) + "]", protocol = q.spec->result_name();
   auto first = registry.create(node, rig, cfg.source, path, f.memo);
-  FitRecord rec{first->name(), node["type"].as<std::string>(), protocol, q.split.train_count()};
+  const YAML::Node config = saved_estimator_view(node);
+  const std::string type = config["type"] && config["type"].IsScalar() ? config["type"].Scalar() : "";
+  FitRecord rec{first->name(), type, protocol, q.split.train_count()};
+  if (!node["type"] && node["file"])
+    spdlog::warn("{} ({}) is a saved estimator: it keeps what it was fitted on when saved, not {}'s training split, "
+                 "so test frames it was fitted on make it look better than it is",
+                 first->name(), node["file"].Scalar(), protocol);
   const auto t0 = Clock::now();
   if (progress.begin) progress.begin("fit " + first->name() + " (" + protocol + ")", q.split.train_count());
   const std::string key = fit_one(first, node, *f.memo, *q.train, q.split, progress);

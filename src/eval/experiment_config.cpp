@@ -106,10 +106,12 @@ std::vector<Problem> ExperimentConfig::validate() const {
     for (std::size_t i = 0; i < estimators.size(); ++i) {
       const std::string key = "estimators[" + std::to_string(i) + "]";
       const YAML::Node e = estimators[i];
-      if (!e.IsMap() || !e["type"].IsDefined() || !e["type"].IsScalar()) {
-        p.add(key, "must be a mapping with a `type`");
+      const bool saved = e.IsMap() && !e["type"].IsDefined() && e["file"].IsDefined();
+      if (!saved && (!e.IsMap() || !e["type"].IsDefined() || !e["type"].IsScalar())) {
+        p.add(key, "must be a mapping with a `type`, or {file: ...} naming an estimator saved by trifuse fit");
         continue;
       }
+      if (saved && !e["name"]) continue;  // named by its file: checked once the path is resolved (load)
       const std::string n = estimator_name(e);
       p.require(names.insert(n).second, key + ".name", "estimator name '" + n + "' is used twice");
     }
@@ -118,19 +120,60 @@ std::vector<Problem> ExperimentConfig::validate() const {
   return p.take();
 }
 
+namespace {
+
+// Saved estimators' paths made absolute (relative to the experiment file), in the list and in
+// the strategies' members, so that every reader of the node finds the file.
+void absolute_saved_paths(YAML::Node node, const ExperimentConfig& cfg) {
+  if (!node.IsMap()) return;
+  if (!node["type"] && node["file"] && node["file"].IsScalar() && !node["file"].Scalar().empty())
+    node["file"] = fs::absolute(cfg.resolve_path(node["file"].Scalar())).lexically_normal().string();
+  if (node["members"] && node["members"].IsSequence())
+    for (std::size_t i = 0; i < node["members"].size(); ++i) absolute_saved_paths(node["members"][i], cfg);
+  if (node["member"]) absolute_saved_paths(node["member"], cfg);
+}
+
+}  // namespace
+
 ExperimentConfig ExperimentConfig::load(const std::string& path, const std::vector<std::string>& overrides) {
   const YAML::Node node = config::load_file(path);
   ExperimentConfig c;
   config::load_with_overrides(c, node, path, overrides);
   c.source = path;
   c.overrides = overrides;
+  std::set<std::string> names;
+  std::vector<std::string> problems;
+  for (std::size_t i = 0; c.estimators.IsSequence() && i < c.estimators.size(); ++i) {
+    absolute_saved_paths(c.estimators[i], c);
+    const std::string n = estimator_name(c.estimators[i]);
+    if (!names.insert(n).second)
+      problems.push_back(config::location(path, c.estimators[i]) + ": estimators[" + std::to_string(i) +
+                         "].name: estimator name '" + n + "' is used twice");
+  }
+  if (!problems.empty()) throw ConfigError(problems);
   return c;
 }
 
 std::string estimator_name(const YAML::Node& node) {
   if (node["name"] && node["name"].IsScalar()) return node["name"].as<std::string>();
-  return node["type"] && node["type"].IsScalar() ? node["type"].as<std::string>() : "";
+  if (node["type"] && node["type"].IsScalar()) return node["type"].as<std::string>();
+  const YAML::Node saved = node["file"] ? saved_estimator_view(node) : YAML::Node();
+  return saved.IsMap() ? estimator_name(saved) : "";
 }
+
+YAML::Node saved_estimator_view(const YAML::Node& node) {
+  if (!node.IsMap() || node["type"] || !node["file"] || !node["file"].IsScalar()) return node;
+  try {
+    YAML::Node saved = config::load_file(node["file"].Scalar());
+    if (!saved.IsMap()) return YAML::Node();
+    if (node["name"]) saved["name"] = node["name"];
+    return saved;
+  } catch (const std::exception&) {
+    return YAML::Node();
+  }
+}
+
+
 
 std::size_t find_estimator(const ExperimentConfig& cfg, const std::string& name) {
   std::string names;

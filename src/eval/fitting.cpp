@@ -1,6 +1,7 @@
 #include "eval/fitting.hpp"
 
 #include "trifuse/data/dataset_source.hpp"
+#include "trifuse/eval/dataset_cache.hpp"
 
 namespace trifuse::eval {
 
@@ -39,6 +40,22 @@ OpenDataset open_dataset(const std::string& dir, const EvalOptions& eval) {
                                          eval.range_noise_window_m));
   }
   return d;
+}
+
+ProtocolData open_protocol(const ExperimentConfig& cfg, const ProtocolSpec& spec, int threads) {
+  const DatasetCacheOptions cache{cfg.cache_dir, false, threads};
+  ProtocolData p;
+  p.dataset = cfg.fitted_dataset(spec);
+  p.fitted = open_dataset(resolve_dataset(cfg, p.dataset, cfg.datasets.at(p.dataset), cache), cfg.eval);
+  if (spec.cross_dataset()) {
+    const std::string ts = spec.test_dataset.empty() ? p.dataset : spec.test_dataset;
+    p.crossed = open_dataset(resolve_dataset(cfg, ts, cfg.datasets.at(ts), cache), cfg.eval);
+    p.split = make_cross_split(spec, p.fitted.cases, p.crossed.cases, cfg.seed, cfg.fits_on_its_test_dataset(spec));
+  } else {
+    const data::ObservationOptions o;
+    p.split = make_split(spec, p.fitted.cases, cfg.seed, o.pressure_window_samples * o.pressure_period_s);
+  }
+  return p;
 }
 
 data::ObservationOptions observation_options(const Estimator& e, Modalities m) {

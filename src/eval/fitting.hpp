@@ -12,6 +12,7 @@
 #include "trifuse/data/observation_options.hpp"
 #include "trifuse/eval/bench.hpp"
 #include "trifuse/eval/case_noise.hpp"
+#include "trifuse/eval/experiment_config.hpp"
 #include "trifuse/eval/protocol.hpp"
 
 namespace trifuse::eval {
@@ -24,6 +25,20 @@ struct OpenDataset {
 };
 
 OpenDataset open_dataset(const std::string& dir, const EvalOptions& eval);
+
+/// One protocol's data as trifuse train and trifuse fit see it: the dataset fitted on, the one
+/// tested on (the same unless the protocol crosses datasets) and the split between them.
+struct ProtocolData {
+  std::string dataset;  ///< the fitted dataset's name in the experiment
+  OpenDataset fitted;
+  OpenDataset crossed;  ///< the test dataset of a cross-dataset protocol (no reader otherwise)
+  Split split;
+  const OpenDataset& tested() const { return crossed.reader ? crossed : fitted; }
+};
+
+/// Opens (simulating a missing one with `threads`, 0: every core) and splits the data of `spec`
+/// as trifuse bench does.
+ProtocolData open_protocol(const ExperimentConfig& cfg, const ProtocolSpec& spec, int threads);
 
 /// What the data layer assembles for `e`: its pressure window, and only the modalities `m`.
 data::ObservationOptions observation_options(const Estimator& e, Modalities m);

@@ -14,8 +14,10 @@ namespace trifuse::eval {
 namespace {
 
 // The member names of a fusion node (nested strategies count by their own name).
-std::vector<std::string> members_of(const YAML::Node& n) {
+std::vector<std::string> members_of(const YAML::Node& node) {
+  const YAML::Node n = saved_estimator_view(node);
   std::vector<std::string> out;
+  if (!n.IsMap()) return out;
   if (n["members"] && n["members"].IsSequence())
     for (const auto& m : n["members"]) out.push_back(estimator_name(m));
   if (n["member"] && n["member"].IsMap()) out.push_back(estimator_name(n["member"]));

@@ -8,7 +8,6 @@
 #include "eval/fitting.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/eval/builtin_estimators.hpp"
-#include "trifuse/eval/dataset_cache.hpp"
 
 namespace trifuse::eval {
 
@@ -42,18 +41,10 @@ TrainRunResult run_training(const ExperimentConfig& cfg, const TrainRequest& req
   YAML::Node node = YAML::Clone(cfg.estimators[index]);
   node["checkpoint_dir"] = req.out_dir;
   node["resume"] = req.resume;
-  const DatasetCacheOptions cache{cfg.cache_dir, false, req.threads};
-  const std::string ds = cfg.fitted_dataset(spec);
-  const OpenDataset d = open_dataset(resolve_dataset(cfg, ds, cfg.datasets.at(ds), cache), cfg.eval);
-  Split split;
-  if (spec.cross_dataset()) {
-    const std::string ts = spec.test_dataset.empty() ? ds : spec.test_dataset;
-    const OpenDataset t = open_dataset(resolve_dataset(cfg, ts, cfg.datasets.at(ts), cache), cfg.eval);
-    split = make_cross_split(spec, d.cases, t.cases, cfg.seed, cfg.fits_on_its_test_dataset(spec));
-  } else {
-    const data::ObservationOptions o;
-    split = make_split(spec, d.cases, cfg.seed, o.pressure_window_samples * o.pressure_period_s);
-  }
+  const ProtocolData data = open_protocol(cfg, spec, req.threads);
+  const OpenDataset& d = data.fitted;
+  const Split& split = data.split;
+  const std::string& ds = data.dataset;
   auto estimator = builtin_registry().create(node, d.reader->header().rig, cfg.source,
                                              "estimators[" + std::to_string(index) + "]");
   if (prepare) prepare(*estimator);

@@ -1,5 +1,6 @@
 # Installs trifuse from BUILD_DIR into a temporary prefix, then configures, builds and runs
-# examples/consumer against that prefix with find_package(trifuse CONFIG).
+# examples/consumer and examples/embed_estimator against that prefix with find_package(trifuse
+# CONFIG), the latter also on an estimator the installed `trifuse fit` saved.
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(prefix "${WORK_DIR}/prefix")
 
@@ -45,4 +46,19 @@ run("run embed_estimator" "${WORK_DIR}/embed/embed_estimator" "${SOURCE_DIR}/exa
 message(STATUS "${last_output}")
 if(NOT last_output MATCHES "estimator camera_then_rangers on 2 case\\(s\\)" OR NOT last_output MATCHES "valid [1-4] of 4 observations")
   message(FATAL_ERROR "unexpected embed_estimator output: ${last_output}")
+endif()
+
+# The vehicle path: the installed `trifuse fit` saves an estimator fitted on the data, and
+# embed_estimator loads it ({file: ...}, no fit) and streams every frame.
+file(WRITE "${WORK_DIR}/fit.yaml" "name: fit\ndatasets:\n  small: {dir: data}\nprotocols:\n  - {type: paper, split: random}\n"
+     "estimators:\n  - {type: acoustic_trilateration, name: rangers}\n")
+run("fit" "${prefix}/bin/trifuse" -q fit "${WORK_DIR}/fit.yaml" --out "${WORK_DIR}/fitted")
+if(NOT last_output MATCHES "verified: the saved estimator answers as the fitted one on [1-9]")
+  message(FATAL_ERROR "unexpected trifuse fit output: ${last_output}")
+endif()
+file(WRITE "${WORK_DIR}/vehicle.yaml" "estimator: {file: fitted/estimator.yaml}\nfit_fraction: 0\n")
+run("run embed_estimator on the saved estimator" "${WORK_DIR}/embed/embed_estimator" "${WORK_DIR}/vehicle.yaml" "${WORK_DIR}/data")
+message(STATUS "${last_output}")
+if(NOT last_output MATCHES "estimator rangers on 2 case\\(s\\)" OR NOT last_output MATCHES "valid [1-8] of 8 observations")
+  message(FATAL_ERROR "unexpected embed_estimator output on the saved estimator: ${last_output}")
 endif()

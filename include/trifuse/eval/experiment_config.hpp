@@ -124,6 +124,10 @@ struct ReportOptions {
 /// The name an estimator node of `estimators:` goes by: its `name`, else its `type` ("" when it
 /// has neither).
 std::string estimator_name(const YAML::Node& node);
+/// The estimator config `node` stands for: `node` itself, or for a saved estimator
+/// `{file: PATH, name: N}` (PATH absolute, as ExperimentConfig::load leaves it) the config saved
+/// there, renamed to N; a null node when that file cannot be read (building it will say why).
+YAML::Node saved_estimator_view(const YAML::Node& node);
 
 /// A whole experiment.
 struct ExperimentConfig {

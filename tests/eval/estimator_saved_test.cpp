@@ -1,0 +1,86 @@
+// Estimator::fitted_config for every registered type: an estimator fitted on part of the small
+// dataset, saved as trifuse fit saves it and built again through the registry ({file: ...}),
+// answers exactly as the fitted one on every frame, also after the loaded one is fitted again on
+// other frames (it keeps what it was saved with).
+#include <gtest/gtest.h>
+
+#include "eval_fixtures.hpp"
+#include "registered_estimators.hpp"
+#include "trifuse/core/config.hpp"
+#include "trifuse/data/dataset_reader.hpp"
+#include "trifuse/data/dataset_source.hpp"
+#include "trifuse/eval/fit_run.hpp"
+
+namespace trifuse::eval {
+namespace {
+
+data::DatasetSource frames_of(const data::DatasetReader& reader, std::vector<std::size_t> frames) {
+  const std::vector<std::string> ids = reader.case_ids();
+  return data::DatasetSource(reader, ids, std::vector<std::vector<std::size_t>>(ids.size(), frames));
+}
+
+// Per frame of every case in order (reset between cases): the first difference, "" when none.
+std::vector<std::string> differences(Estimator& a, Estimator& b, const data::DatasetReader& reader, int& valid) {
+  std::vector<std::string> out;
+  valid = 0;
+  for (const auto& id : reader.case_ids()) {
+    const auto c = reader.open_case(id);
+    a.reset();
+    b.reset();
+    for (std::size_t f = 0; f < c.frame_count(); ++f) {
+      const Observation obs = c.observation(f);
+      const Estimate ea = a.estimate(obs);
+      valid += ea.valid ? 1 : 0;
+      out.push_back(estimate_difference(ea, b.estimate(obs)));
+      if (!out.back().empty()) out.back() = id + " frame " + std::to_string(f) + ": " + out.back();
+    }
+  }
+  return out;
+}
+
+class SavedEstimator : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SavedEstimator, LoadsBackAndAnswersAsTheFittedOneEvenWhenFittedAgain) {
+  const data::DatasetReader reader(testing::small_dataset_dir());
+  const SensorRig& rig = reader.header().rig;
+  auto fitted = testing::make_registered(GetParam(), rig);
+  fitted->fit(frames_of(reader, {0, 1, 2, 3}));
+  const testing::TempDir dir;
+  const YAML::Node config = fitted->fitted_config(dir.str());
+  ASSERT_TRUE(config.IsMap()) << GetParam() << " cannot be saved";
+  EXPECT_EQ(config["name"].as<std::string>(), fitted->name());
+  testing::write_text(dir.sub("estimator.yaml"), config::dump(config));
+
+  YAML::Node ref;
+  ref["file"] = "estimator.yaml";
+  auto loaded = builtin_registry().create(ref, rig, dir.sub("experiment.yaml"), "estimators[0]");
+  EXPECT_EQ(loaded->name(), fitted->name());
+  loaded->fit(frames_of(reader, {1, 2}));  // keeps the saved calibration
+  int valid = 0;
+  for (const auto& d : differences(*fitted, *loaded, reader, valid)) EXPECT_EQ(d, "") << GetParam();
+  RecordProperty("valid", valid);
+}
+
+// The round trip above is not vacuous: fitting changes what these estimators answer (stereo needs
+// more frames than the small dataset has to calibrate: tests/geometry checks its calibration key).
+TEST(SavedEstimator, FittingChangesTheAnswersOfTheCalibratedTypes) {
+  const data::DatasetReader reader(testing::small_dataset_dir());
+  const SensorRig& rig = reader.header().rig;
+  for (const std::string type : {"acoustic_trilateration", "wake_fit", "learned_net"}) {
+    if (!builtin_registry().contains(type)) continue;
+    auto fitted = testing::make_registered(type, rig);
+    auto fresh = testing::make_registered(type, rig);
+    fitted->fit(frames_of(reader, {0, 1, 2, 3}));
+    int valid = 0;
+    std::size_t changed = 0;
+    for (const auto& d : differences(*fitted, *fresh, reader, valid)) changed += d.empty() ? 0 : 1;
+    EXPECT_GT(changed, 0u) << type;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllRegistered, SavedEstimator, ::testing::ValuesIn(testing::registered_types()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SavedEstimator);
+
+}  // namespace
+}  // namespace trifuse::eval
