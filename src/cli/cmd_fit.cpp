@@ -27,7 +27,7 @@ int fit(const FitArgs& a) {
   const eval::BenchProgress progress = stage_progress_bars(bar);
   const eval::FitRunResult r = eval::run_fit(cfg, a.request, progress);
   bar.reset();
-  std::cout << "fitted " << r.estimator << " on " << r.train_observations << " observations (" << r.protocol << ") in "
+  std::cout << "fitted " << r.estimator << " on " << r.train_observations << " observations (the " << r.protocol << ") in "
             << fmt::format("{:.1f}", r.seconds) << " s\nsaved: " << r.config << " (load it with {file: " << r.config
             << "})\nverified: the saved estimator answers as the fitted one on " << r.verified
             << " test observation(s)\n";
@@ -50,6 +50,8 @@ void add_fit_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--protocol,-p", args->request.protocol, "Protocol result name, e.g. paper_random (default: the first)");
   cmd->add_option("--verify", args->request.verify, "Test observations the saved estimator must answer identically")
       ->capture_default_str();
+  cmd->add_flag("--all-frames", args->request.all_frames,
+                "Fit on every frame of the protocol's dataset (deployment: nothing held out, checked on training frames)");
   cmd->add_option("--threads,-j", args->request.threads, "Threads for simulating a missing dataset (0: every core)");
   add_set_option(*cmd, args->overrides);
   cmd->callback([&exit_code, args]() { exit_code = fit(*args); });

@@ -75,10 +75,22 @@ std::size_t verify_saved(Estimator& fitted, const std::string& config, const Sen
   return frames.size();
 }
 
+// Every frame of every case, as both sides of a split (a deployment fit holds nothing out).
+Split every_frame(const OpenDataset& d) {
+  Split s;
+  for (std::size_t c = 0; c < d.cases.size(); ++c) {
+    CaseFrames f{c, {}};
+    for (std::size_t i = 0; i < d.cases[c].frame_count(); ++i) f.frames.push_back(i);
+    s.train.push_back(f);
+  }
+  s.test = s.train;
+  return s;
+}
+
 std::string header_comment(const Estimator& e, const FitRunResult& r, const std::string& dataset,
                            const ExperimentConfig& cfg) {
   std::ostringstream s;
-  s << "# " << e.name() << ", fitted by trifuse fit on the " << r.protocol << " training split of " << dataset << " ("
+  s << "# " << e.name() << ", fitted by trifuse fit on the " << r.protocol << " of " << dataset << " ("
     << r.train_observations << " observations) of " << cfg.source << "\n"
     << "# by " << data::DatasetHeader::default_created_by() << ". Load it with {file: <this file>} wherever an\n"
     << "# estimator is configured; its fit() keeps this calibration.\n";
@@ -106,16 +118,21 @@ FitRunResult run_fit(const ExperimentConfig& cfg, const FitRequest& req, const B
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t index = req.estimator.empty() ? 0 : find_estimator(cfg, req.estimator);
   const ProtocolSpec& spec = find_protocol(cfg, req.protocol);
-  const ProtocolData data = open_protocol(cfg, spec, req.threads);
+  ProtocolData data = open_protocol(cfg, spec, req.threads);
+  if (req.all_frames) {
+    data.split = every_frame(data.fitted);
+    data.crossed = OpenDataset{};  // checked on the frames it was fitted on
+  }
   const SensorRig& rig = data.fitted.reader->header().rig;
   const std::string where = "estimators[" + std::to_string(index) + "]";
   auto estimator = builtin_registry().create(cfg.estimators[index], rig, cfg.source, where);
-  spdlog::info("fit {} on the {} training split of {}: {} observations", estimator->name(), spec.result_name(),
-               data.dataset, data.split.train_count());
+  spdlog::info("fit {} on the {} of {}: {} observations", estimator->name(),
+               req.all_frames ? "every frame" : spec.result_name() + " training split", data.dataset,
+               data.split.train_count());
   fit_one(*estimator, data.fitted, data.split, progress);
 
-  FitRunResult r{estimator->name(), spec.result_name(), (fs::path(req.out_dir) / "estimator.yaml").string(),
-                 data.split.train_count()};
+  FitRunResult r{estimator->name(), (fs::path(req.out_dir) / "estimator.yaml").string(),
+                 req.all_frames ? "every frame" : spec.result_name() + " training split", data.split.train_count()};
   // Everything goes to a staging directory beside the target, verified there, then swapped in.
   restore_interrupted_replace(req.out_dir);
   const std::string staging = temporary_path_for(req.out_dir);

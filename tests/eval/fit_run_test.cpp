@@ -32,7 +32,7 @@ TEST(FitRun, SavesAnEstimatorThatBenchRunsAsTheFittedOne) {
   req.verify = 12;
   const FitRunResult r = run_fit(cfg, req, {});
   EXPECT_EQ(r.estimator, "rangers");
-  EXPECT_EQ(r.protocol, "paper");
+  EXPECT_EQ(r.protocol, "paper training split");
   EXPECT_EQ(r.train_observations, 54u);
   EXPECT_EQ(r.verified, 12u);
   ASSERT_TRUE(fs::exists(tmp.sub("fitted/estimator.yaml")));
@@ -58,6 +58,18 @@ TEST(FitRun, SavesAnEstimatorThatBenchRunsAsTheFittedOne) {
     EXPECT_EQ(estimate_difference(a.estimate, b.estimate), "") << a.case_id << " frame " << a.frame;
   }
   EXPECT_EQ(paper, 18u);
+}
+
+TEST(FitRun, ADeploymentFitTakesEveryFrameAndIsCheckedOnThem) {
+  const testing::TempDir tmp;
+  FitRequest req;
+  req.out_dir = tmp.sub("fitted");
+  req.all_frames = true;
+  req.verify = 1000;
+  const FitRunResult r = run_fit(experiment(tmp, "  - {type: acoustic_trilateration}\n"), req, {});
+  EXPECT_EQ(r.protocol, "every frame");
+  EXPECT_EQ(r.train_observations, 72u);  // 18 cases x 4 frames
+  EXPECT_EQ(r.verified, 72u);
 }
 
 TEST(FitRun, AnEstimatorThatCannotBeSavedIsAConfigErrorAndTheOutputIsKept) {

@@ -19,11 +19,15 @@ struct FitRequest {
   std::string protocol;     ///< a protocol's result name, e.g. "paper_random" ("": the first)
   std::string out_dir;      ///< estimator.yaml and the files it names (a network's weights) go here
   std::size_t verify = 20;  ///< test observations the saved estimator must answer as the fitted one (0: none)
+  /// Fit on every frame of the protocol's dataset (for deployment: nothing is held out; the
+  /// saved estimator is then checked on training frames).
+  bool all_frames = false;
   int threads = 0;          ///< for simulating a missing dataset (0: every core)
 };
 
 struct FitRunResult {
-  std::string estimator, protocol, config;  ///< config: the saved estimator.yaml
+  std::string estimator, config;  ///< config: the saved estimator.yaml
+  std::string protocol;           ///< what it was fitted on: "paper training split", "every frame"
   std::size_t train_observations = 0;
   std::size_t verified = 0;  ///< test observations answered identically
   double seconds = 0.0;
