@@ -244,9 +244,12 @@ void LearnedEstimator::fit(const LabelledSource& source) {
 
 YAML::Node LearnedEstimator::fitted_config(const std::string& dir) const {
   const Impl& m = *impl_;
-  std::string stem = name_;
-  for (char& c : stem)
+  std::string base = name_;
+  for (char& c : base)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  // Another network saved into `dir` (a pipeline's members of one name) keeps its files.
+  std::string stem = base;
+  for (int k = 2; fs::exists(fs::path(dir) / (stem + ".model.yaml")); ++k) stem = base + "_" + std::to_string(k);
   LearnedEstimatorOptions o = m.options;
   // The architecture as resolved (model file and overrides), beside the config.
   const std::string model_file = stem + ".model.yaml";

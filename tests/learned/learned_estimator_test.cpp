@@ -162,5 +162,30 @@ TEST(LearnedEstimator, ABrokenSensorIsAnInvalidEstimateNamingIt) {
   EXPECT_TRUE(e.estimate(dead_ranger).valid) << "a dead ranger leaves the heatmap to the other beams";
 }
 
+// fitted_config: the trained network and its architecture beside the config, loadable from there
+// and the same; a second network of the same name saved into the directory keeps the first's files.
+TEST(LearnedEstimator, FittedConfigSavesItsWeightsBesideTheConfigAndTwoOfOneNameBothKeepTheirs) {
+  const fs::path dir = fs::temp_directory_path() / ("trifuse_saved_net_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  LearnedEstimator e("net/one", tiny_options(), SensorRig::paper_default(), "");
+  e.fit(testing::source(3, 8));
+  const YAML::Node first = e.fitted_config(dir.string());
+  const YAML::Node second = e.fitted_config(dir.string());
+  EXPECT_EQ(first["checkpoint"].as<std::string>(), "net_one.pt");
+  EXPECT_EQ(first["model"].as<std::string>(), "net_one.model.yaml");
+  EXPECT_EQ(second["checkpoint"].as<std::string>(), "net_one_2.pt");
+  EXPECT_TRUE(fs::exists(dir / "net_one.pt") && fs::exists(dir / "net_one_2.pt"));
+  YAML::Node options = YAML::Clone(second);
+  options.remove("type");
+  options.remove("name");
+  const auto o = config::load<LearnedEstimatorOptions>(options, (dir / "estimator.yaml").string());
+  LearnedEstimator loaded("net/one", o, SensorRig::paper_default(), (dir / "estimator.yaml").string());
+  ASSERT_TRUE(loaded.trained());
+  const Observation obs = testing::observation(3, 2);
+  EXPECT_EQ(loaded.estimate(obs).position_world_m, e.estimate(obs).position_world_m);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace trifuse::learned
