@@ -99,7 +99,14 @@ std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& nod
   struct Leave {
     ~Leave() { --depth; }
   } leave;
-  YAML::Node loaded = config::load_file(saved);
+  YAML::Node loaded;
+  try {
+    loaded = config::load_file(saved);
+  } catch (const ConfigError& e) {  // say which entry names the file
+    std::vector<std::string> problems;
+    for (const auto& p : e.problems()) problems.push_back(config::location(source, file) + ": " + prefix + "file: " + p);
+    throw ConfigError(problems);
+  }
   if (!loaded.IsMap() || !loaded["type"].IsDefined())
     throw ConfigError({saved + ": expected an estimator config {type: ..., ...} (saved by trifuse fit)"});
   if (name.IsDefined()) loaded["name"] = name.Scalar();

@@ -137,6 +137,9 @@ void absolute_saved_paths(YAML::Node node, const ExperimentConfig& cfg) {
 
 ExperimentConfig ExperimentConfig::load(const std::string& path, const std::vector<std::string>& overrides) {
   const YAML::Node node = config::load_file(path);
+  if (node.IsMap() && node["type"] && !node["datasets"] && !node["estimators"])
+    throw ConfigError({config::location(path, node["type"]) + ": this is an estimator config (it has a `type`), not an " +
+                       "experiment: name it in an experiment's estimators as {file: " + path + "}"});
   ExperimentConfig c;
   config::load_with_overrides(c, node, path, overrides);
   c.source = path;

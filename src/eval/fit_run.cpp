@@ -118,13 +118,15 @@ FitRunResult run_fit(const ExperimentConfig& cfg, const FitRequest& req, const B
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t index = req.estimator.empty() ? 0 : find_estimator(cfg, req.estimator);
   const ProtocolSpec& spec = find_protocol(cfg, req.protocol);
+  const std::string where = "estimators[" + std::to_string(index) + "]";
+  // Built once on the paper rig first, so that a bad option fails before any simulation (as in bench).
+  builtin_registry().create(cfg.estimators[index], SensorRig::paper_default(), cfg.source, where);
   ProtocolData data = open_protocol(cfg, spec, req.threads);
   if (req.all_frames) {
     data.split = every_frame(data.fitted);
     data.crossed = OpenDataset{};  // checked on the frames it was fitted on
   }
   const SensorRig& rig = data.fitted.reader->header().rig;
-  const std::string where = "estimators[" + std::to_string(index) + "]";
   auto estimator = builtin_registry().create(cfg.estimators[index], rig, cfg.source, where);
   spdlog::info("fit {} on the {} of {}: {} observations", estimator->name(),
                req.all_frames ? "every frame" : spec.result_name() + " training split", data.dataset,

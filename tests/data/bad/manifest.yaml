@@ -200,6 +200,23 @@
 - input: configs/bench_unknown_estimator.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
   expect: ["bench_unknown_estimator.yaml", "estimators[0].type", "unknown estimator type 'sonar_magic'"]
+# A saved estimator ({file: ...}, written by trifuse fit) that is missing, given other keys, or
+# hand-edited into a calibration that does not fit its options.
+- input: configs/bench_saved_missing.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["bench_saved_missing.yaml:8:", "estimators[0].file", "no_such_saved_estimator.yaml: cannot open file"]
+- input: configs/bench_saved_extra_key.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["bench_saved_extra_key.yaml:8:", "estimators[0].loss: unknown key", "only `file` and `name`"]
+- input: configs/bench_saved_bad_calibration.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["saved_bad_calibration.yaml:9:", "calibration.covariance_scale: must list 3 values"]
+- input: configs/saved_bad_calibration.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["saved_bad_calibration.yaml:3:", "an estimator config", "not an experiment", "{file: "]
+- input: configs/bench_saved_bad_calibration.yaml
+  args: ["fit", "{input}", "--out", "{tmp}/fitted"]
+  expect: ["saved_bad_calibration.yaml:9:", "calibration.covariance_scale: must list 3 values"]
 
 # --- checkpoints: `trifuse info --checkpoint`, and a learned_net naming one (`needs: learned`:
 # skipped when the CLI was built without the learned layer) -----------------------------------
