@@ -71,6 +71,31 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
   return it->second.factory(spec);
 }
 
+namespace {
+
+// The saved config a {file: ...} entry names: its path (relative to the naming config's directory)
+// and its content, an estimator config; errors name the entry.
+YAML::Node load_saved(const YAML::Node& file, const std::string& source, const std::string& prefix, std::string& saved) {
+  namespace fs = std::filesystem;
+  fs::path path(file.Scalar());
+  if (path.is_relative() && fs::path(source).has_parent_path()) path = fs::path(source).parent_path() / path;
+  saved = path.lexically_normal().string();
+  YAML::Node loaded;
+  try {
+    loaded = config::load_file(saved);
+  } catch (const ConfigError& e) {
+    std::vector<std::string> problems;
+    for (const auto& problem : e.problems())
+      problems.push_back(config::location(source, file) + ": " + prefix + "file: " + problem);
+    throw ConfigError(problems);
+  }
+  if (!loaded.IsMap() || !loaded["type"].IsDefined())
+    throw ConfigError({saved + ": expected an estimator config {type: ..., ...} (saved by trifuse fit)"});
+  return loaded;
+}
+
+}  // namespace
+
 std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& node, const SensorRig& rig,
                                                            const std::string& source, const std::string& path,
                                                            std::shared_ptr<FitMemo> fit_memo) const {
@@ -88,27 +113,15 @@ std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& nod
   if (name.IsDefined() && !name.IsScalar())
     throw ConfigError({config::location(source, name) + ": " + prefix + "name: expected a string, got " +
                        config::detail::describe_node(name)});
-  namespace fs = std::filesystem;
-  fs::path p(file.Scalar());
-  if (p.is_relative() && fs::path(source).has_parent_path()) p = fs::path(source).parent_path() / p;
-  const std::string saved = p.lexically_normal().string();
-  thread_local int depth = 0;  // saved configs naming saved configs: stop a cycle
+  thread_local int depth = 0;  // a saved pipeline whose member names a saved config ...: stop a cycle
   if (depth >= 8)
     throw ConfigError({config::location(source, file) + ": " + prefix + "file: saved estimators nest more than 8 deep"});
   ++depth;
   struct Leave {
     ~Leave() { --depth; }
   } leave;
-  YAML::Node loaded;
-  try {
-    loaded = config::load_file(saved);
-  } catch (const ConfigError& e) {  // say which entry names the file
-    std::vector<std::string> problems;
-    for (const auto& p : e.problems()) problems.push_back(config::location(source, file) + ": " + prefix + "file: " + p);
-    throw ConfigError(problems);
-  }
-  if (!loaded.IsMap() || !loaded["type"].IsDefined())
-    throw ConfigError({saved + ": expected an estimator config {type: ..., ...} (saved by trifuse fit)"});
+  std::string saved;
+  YAML::Node loaded = load_saved(file, source, prefix, saved);
   if (name.IsDefined()) loaded["name"] = name.Scalar();
   return create(loaded, rig, saved, "", std::move(fit_memo));
 }

@@ -78,6 +78,20 @@ TEST(SavedEstimator, FittingChangesTheAnswersOfTheCalibratedTypes) {
   }
 }
 
+// A saved pipeline whose member names the pipeline's own file is refused, not followed forever.
+TEST(SavedEstimator, ASavedPipelineNamingItselfIsAConfigError) {
+  const testing::TempDir dir;
+  testing::write_text(dir.sub("loop.yaml"), "type: gated\nname: loop\nmembers: [{file: loop.yaml}]\n");
+  YAML::Node ref;
+  ref["file"] = "loop.yaml";
+  try {
+    builtin_registry().create(ref, SensorRig::paper_default(), dir.sub("experiment.yaml"), "estimators[0]");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nest more than 8 deep"), std::string::npos) << e.what();
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllRegistered, SavedEstimator, ::testing::ValuesIn(testing::registered_types()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SavedEstimator);
