@@ -108,6 +108,7 @@ std::string estimate_difference(const Estimate& a, const Estimate& b) {
     return "covariance " + describe(a.covariance_m2) + " vs " + describe(b.covariance_m2);
   for (int k = 0; k < 3; ++k)
     if (!same(a.direction_prob[k], b.direction_prob[k])) return "direction probabilities differ";
+  if (!same(a.d, b.d)) return "d differs";
   if (a.heading_rad.has_value() != b.heading_rad.has_value() ||
       (a.heading_rad && !same(*a.heading_rad, *b.heading_rad)))
     return "heading differs";

@@ -119,6 +119,9 @@ TEST(EstimateDifference, NamesTheFirstDifferenceAndTakesNaNAsEqual) {
   b.direction_prob = {0.2, 0.3, 0.5};
   EXPECT_NE(estimate_difference(a, b).find("direction"), std::string::npos);
   b.direction_prob = a.direction_prob;
+  b.d = 0.75;
+  EXPECT_NE(estimate_difference(a, b).find("d differs"), std::string::npos);
+  b.d = a.d;
   b.heading_rad = 0.1;
   EXPECT_NE(estimate_difference(a, b).find("heading"), std::string::npos);
   b.valid = false;

@@ -39,8 +39,8 @@ struct FitRunResult {
 FitRunResult run_fit(const ExperimentConfig& cfg, const FitRequest& request, const BenchProgress& progress);
 
 /// "" when `a` and `b` are the same answer (validity, reason code, position, covariance, heading,
-/// direction probabilities, bit for bit, NaN equal to NaN; timings aside), else the first
-/// difference in words.
+/// direction probabilities and d, bit for bit, NaN equal to NaN; timings and the reason's words
+/// aside), else the first difference in words.
 std::string estimate_difference(const Estimate& a, const Estimate& b);
 
 }  // namespace trifuse::eval
