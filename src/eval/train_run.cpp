@@ -21,6 +21,11 @@ std::size_t find_learned(const ExperimentConfig& cfg, const std::string& wanted)
   };
   if (!wanted.empty()) {
     const std::size_t i = find_estimator(cfg, wanted);
+    const YAML::Node saved = saved_estimator_view(cfg.estimators[i]);
+    if (!learned(i) && saved.IsMap() && saved["type"] && saved["type"].as<std::string>() == "learned_net")
+      throw ConfigError({cfg.source + ": estimators[" + std::to_string(i) + "] (" + wanted +
+                         ") is a saved network (" + cfg.estimators[i]["file"].Scalar() +
+                         "): it is trained already; train its source config to train it again"});
     if (!learned(i))
       throw ConfigError({cfg.source + ": estimators[" + std::to_string(i) + "] (" + wanted +
                          ") is not a learned_net; trifuse train trains networks"});

@@ -10,6 +10,7 @@
 #include "trifuse/eval/bench.hpp"
 #include "trifuse/eval/experiment_config.hpp"
 #include "trifuse/eval/fit_run.hpp"
+#include "trifuse/eval/train_run.hpp"
 
 namespace trifuse::eval {
 namespace {
@@ -99,6 +100,28 @@ TEST(FitRun, TwoSavedEstimatorsOfOneNameAreAConfigError) {
   EXPECT_THROW(experiment(tmp, "  - {file: fitted/estimator.yaml}\n  - {file: fitted/estimator.yaml}\n"), ConfigError);
   const ExperimentConfig two = experiment(tmp, "  - {file: fitted/estimator.yaml}\n  - {file: fitted/estimator.yaml, name: again}\n");
   EXPECT_EQ(estimator_name(two.estimators[1]), "again");
+}
+
+TEST(FitRun, ASavedNetworkIsTrainedAlreadyAndTrifuseTrainSaysSo) {
+  if (!builtin_registry().contains("learned_net")) GTEST_SKIP() << "built without the learned layer";
+  const testing::TempDir tmp;
+  const std::string net = "  - {type: learned_net, name: net, model_set: [input.size_px=32], preprocess_workers: 1,\n"
+                          "     train: {epochs: 1, batch_size: 8, optimizer: adamw, learning_rate: 0.001, threads: 1}}\n";
+  FitRequest req;
+  req.out_dir = tmp.sub("fitted");
+  req.verify = 4;
+  EXPECT_EQ(run_fit(experiment(tmp, net), req, {}).verified, 4u);
+  EXPECT_TRUE(fs::exists(tmp.sub("fitted/net.pt")));
+  const ExperimentConfig saved = experiment(tmp, "  - {file: fitted/estimator.yaml}\n");
+  TrainRequest train;
+  train.estimator = "net";
+  train.out_dir = tmp.sub("train");
+  try {
+    run_training(saved, train, {});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("(net) is a saved network"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EstimateDifference, NamesTheFirstDifferenceAndTakesNaNAsEqual) {
