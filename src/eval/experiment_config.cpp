@@ -122,15 +122,19 @@ std::vector<Problem> ExperimentConfig::validate() const {
 
 namespace {
 
-// Saved estimators' paths made absolute (relative to the experiment file), in the list and in
-// the strategies' members, so that every reader of the node finds the file.
-void absolute_saved_paths(YAML::Node node, const ExperimentConfig& cfg) {
+// Saved estimators, in the list and in the strategies' members: the path made absolute (relative
+// to the experiment file), so that every reader of the node finds the file, and the name the file
+// gives filled in, so that naming one does not read it again.
+void resolve_saved_estimators(YAML::Node node, const ExperimentConfig& cfg) {
   if (!node.IsMap()) return;
-  if (!node["type"] && node["file"] && node["file"].IsScalar() && !node["file"].Scalar().empty())
+  if (!node["type"] && node["file"] && node["file"].IsScalar() && !node["file"].Scalar().empty()) {
     node["file"] = fs::absolute(cfg.resolve_path(node["file"].Scalar())).lexically_normal().string();
+    const YAML::Node saved = saved_estimator_view(node);
+    if (!node["name"] && saved.IsMap()) node["name"] = estimator_name(saved);
+  }
   if (node["members"] && node["members"].IsSequence())
-    for (std::size_t i = 0; i < node["members"].size(); ++i) absolute_saved_paths(node["members"][i], cfg);
-  if (node["member"]) absolute_saved_paths(node["member"], cfg);
+    for (std::size_t i = 0; i < node["members"].size(); ++i) resolve_saved_estimators(node["members"][i], cfg);
+  if (node["member"]) resolve_saved_estimators(node["member"], cfg);
 }
 
 }  // namespace
@@ -147,7 +151,7 @@ ExperimentConfig ExperimentConfig::load(const std::string& path, const std::vect
   std::set<std::string> names;
   std::vector<std::string> problems;
   for (std::size_t i = 0; c.estimators.IsSequence() && i < c.estimators.size(); ++i) {
-    absolute_saved_paths(c.estimators[i], c);
+    resolve_saved_estimators(c.estimators[i], c);
     const std::string n = estimator_name(c.estimators[i]);
     if (!names.insert(n).second)
       problems.push_back(config::location(path, c.estimators[i]) + ": estimators[" + std::to_string(i) +
@@ -159,9 +163,7 @@ ExperimentConfig ExperimentConfig::load(const std::string& path, const std::vect
 
 std::string estimator_name(const YAML::Node& node) {
   if (node["name"] && node["name"].IsScalar()) return node["name"].as<std::string>();
-  if (node["type"] && node["type"].IsScalar()) return node["type"].as<std::string>();
-  const YAML::Node saved = node["file"] ? saved_estimator_view(node) : YAML::Node();
-  return saved.IsMap() ? estimator_name(saved) : "";
+  return node["type"] && node["type"].IsScalar() ? node["type"].as<std::string>() : "";
 }
 
 YAML::Node saved_estimator_view(const YAML::Node& node) {
@@ -175,8 +177,6 @@ YAML::Node saved_estimator_view(const YAML::Node& node) {
     return YAML::Node();
   }
 }
-
-
 
 std::size_t find_estimator(const ExperimentConfig& cfg, const std::string& name) {
   std::string names;

@@ -122,7 +122,7 @@ struct ReportOptions {
 };
 
 /// The name an estimator node of `estimators:` goes by: its `name`, else its `type` ("" when it
-/// has neither).
+/// has neither). ExperimentConfig::load gives a saved estimator `{file: ...}` the name its file has.
 std::string estimator_name(const YAML::Node& node);
 /// The estimator config `node` stands for: `node` itself, or for a saved estimator
 /// `{file: PATH, name: N}` (PATH absolute, as ExperimentConfig::load leaves it) the config saved
