@@ -1,11 +1,27 @@
-// Latency of acoustic_trilateration's estimate() (goal <= 50 us) on synthetic pings: a leader
-// heard by three beams (the end wall by the fourth), near and far, with the default heading
-// hypotheses and with one.
+// Latency of acoustic_trilateration's estimate() (goal <= 50 us):
+// - on synthetic pings: a leader heard by three beams (the end wall by the fourth), near and far,
+//   with the default heading hypotheses and with one (the default, unfitted calibration);
+// - BM_EstimateFittedFrames: the estimator fitted on every other frame of a simulated dataset
+//   (its local echo offsets, temperatures and scales in use), timed over the other frames in turn,
+//   as a vehicle runs it. The dataset is a small simulation (3 x 2 locations, L/S/R, 8 frames a
+//   case), or TRIFUSE_BENCH_DATASET=DIR, e.g. a cached quick dataset under out/cache.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <vector>
 
+#include <unistd.h>
+
+#include "trifuse/core/labelled_source.hpp"
+#include "trifuse/data/dataset_reader.hpp"
+#include "trifuse/data/dataset_source.hpp"
+#include "trifuse/eval/simulated_dataset.hpp"
 #include "trifuse/geometry/acoustic_trilateration.hpp"
+#include "trifuse/sim/simulator.hpp"
 
 namespace {
 
@@ -61,8 +77,80 @@ void BM_EstimateFarCheap(benchmark::State& s) {
   run(s, o, 1.1, 2.9);
 }
 
+// Frames of a dataset, loaded once: numeric streams only.
+struct Frames {
+  SensorRig rig;
+  std::vector<Observation> obs;
+  std::vector<trifuse::GroundTruth> truth;
+};
+
+// The small simulated dataset (removed at exit), or TRIFUSE_BENCH_DATASET.
+const Frames& frames() {
+  static const Frames f = [] {
+    namespace fs = std::filesystem;
+    std::string dir;
+    fs::path tmp;
+    if (const char* d = std::getenv("TRIFUSE_BENCH_DATASET")) {
+      dir = d;
+    } else {
+      tmp = fs::temp_directory_path() / ("trifuse_acoustic_bench_" + std::to_string(::getpid()));
+      fs::remove_all(tmp);
+      fs::create_directories(tmp);
+      std::ofstream((tmp / "sim.yaml").string())
+          << "seed: 5\nvariant: paper\ncases:\n  grid_x_m: [0.8, 1.0, 1.2]\n  grid_y_m: [0.9, 2.9]\n"
+             "timeline:\n  still_water_s: 30\n  camera_start_after_run_s: 32\n  frames_per_case: 8\n"
+             "camera:\n  width_px: 64\n  height_px: 48\n";
+      const trifuse::sim::Simulator simulator(trifuse::sim::SimConfig::load((tmp / "sim.yaml").string()));
+      dir = (tmp / "data").string();
+      trifuse::eval::simulate_dataset(simulator, dir);
+    }
+    trifuse::data::ObservationOptions o;
+    o.camera = false;
+    o.load_images = false;
+    trifuse::data::DatasetReader reader(dir);
+    Frames out{reader.header().rig, {}, {}};
+    trifuse::data::DatasetSource(reader, o).for_each([&](const Observation& obs, const trifuse::GroundTruth& t) {
+      out.obs.push_back(obs);
+      out.truth.push_back(t);
+    });
+    if (!tmp.empty()) fs::remove_all(tmp);
+    return out;
+  }();
+  return f;
+}
+
+// Every other frame, as a LabelledSource.
+class EveryOther : public trifuse::LabelledSource {
+ public:
+  explicit EveryOther(const Frames& f) : f_(f) {}
+  std::size_t size() const override { return (f_.obs.size() + 1) / 2; }
+  void for_each(const Visitor& visit) const override {
+    for (std::size_t i = 0; i < f_.obs.size(); i += 2) visit(f_.obs[i], f_.truth[i]);
+  }
+
+ private:
+  const Frames& f_;
+};
+
+void BM_EstimateFittedFrames(benchmark::State& state) {
+  const Frames& f = frames();
+  AcousticTrilateration est("acoustic", f.rig, {});
+  est.fit(EveryOther(f));
+  std::size_t i = 1;
+  int valid = 0;
+  for (auto _ : state) {
+    const auto e = est.estimate(f.obs[i]);
+    valid += e.valid;
+    benchmark::DoNotOptimize(e);
+    i = i + 2 < f.obs.size() ? i + 2 : 1;
+  }
+  state.counters["valid"] = benchmark::Counter(valid, benchmark::Counter::kAvgIterations);
+  state.counters["frames"] = static_cast<double>(f.obs.size() / 2);
+}
+
 }  // namespace
 
+BENCHMARK(BM_EstimateFittedFrames)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateNear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateFar)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateFarOneHeading)->Unit(benchmark::kMicrosecond);

@@ -47,6 +47,12 @@ AcousticEchoModel::AcousticEchoModel(const SensorRig& rig, const AcousticTrilate
     beams_.push_back(b);
   }
   target_z_m_ = T.translation().z() + o.target_depth_offset_m;
+  const auto& h = o.heading_hypotheses_deg;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    heading_rad_.push_back(h[i] * kDeg);
+    for (std::size_t j = 0; j < i; ++j)
+      distinct_headings_ = distinct_headings_ && std::abs(std::remainder(h[i] - h[j], 360.0)) > 2.0;
+  }
 }
 
 std::optional<std::string> AcousticEchoModel::classify(const RangeReadings& in, std::vector<EchoClass>& out) const {
@@ -94,6 +100,11 @@ double AcousticEchoModel::sigma_m(double r, const AcousticCalibration& cal) cons
 }
 
 int AcousticEchoModel::heading_index(double heading) const {
+  // The estimator asks with a hypothesis' own angle: found by equality where the hypotheses are
+  // too far apart (> 2 deg) for another to be within 1 deg of it; the search below otherwise.
+  if (distinct_headings_)
+    for (std::size_t k = 0; k < heading_rad_.size(); ++k)
+      if (heading == heading_rad_[k]) return static_cast<int>(k);
   const auto& h = options_.heading_hypotheses_deg;
   for (std::size_t k = 0; k < h.size(); ++k)
     if (std::abs(std::remainder(heading - h[k] * kDeg, 2 * M_PI)) < 1.0 * kDeg) return static_cast<int>(k);
@@ -124,8 +135,9 @@ double AcousticEchoModel::correction_m(int ranger, HullPart part, double aspect,
   const double cut2 = 9.0 * bw * bw;
   double sw = options_.local_offset_prior_weight, swm = 0.0;
   // The offsets are sorted by (ranger, heading, kind): visit only this one's.
-  const auto [first, last] = std::equal_range(cal.local_offsets.begin(), cal.local_offsets.end(),
-                                              LocalEchoOffset{ranger, h, body}, local_offset_key_less);
+  const auto [first, last] =
+      std::equal_range(cal.local_offsets.begin(), cal.local_offsets.end(), LocalEchoOffset{ranger, h, body},
+                       [](const LocalEchoOffset& a, const LocalEchoOffset& b) { return local_offset_key_less(a, b); });
   for (auto it = first; it != last; ++it) {
     const LocalEchoOffset& o = *it;
     const double dx = o.x_m - xy.x(), dy = o.y_m - xy.y();
@@ -169,10 +181,15 @@ double AcousticEchoModel::part_off_axis_rad(int ranger, HullPart part, const Eig
 std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double range_m, const Eigen::Vector2d& xy,
                                                             double heading, const AcousticCalibration& cal,
                                                             double gate_m) const {
+  return associate(ranger, range_m, xy, heading, HeadingAxes(heading), cal, gate_m);
+}
+
+std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double range_m, const Eigen::Vector2d& xy,
+                                                            double heading, const HeadingAxes& axes,
+                                                            const AcousticCalibration& cal, double gate_m) const {
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
   const double sigma = sigma_m(range_m, cal);
   const double gate = gate_m + options_.association_gate_sigma * sigma;
-  const HeadingAxes axes(heading);
   double aspect = NAN;  // needed only once a part is inside the cone
   std::optional<EchoAssociation> best;
   double best_err = gate;
@@ -181,9 +198,9 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
     const auto part = static_cast<HullPart>(k);
     double q[3];
     const double model = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
-    if (cos_off_axis(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) < b.cos_outer_edge) continue;
+    if (!cos_off_axis_exceeds(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2]), b.cos_outer_edge)) continue;
     double& c = corr[is_body_part(part) ? 0 : 1];
-    if (std::isnan(aspect)) aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), heading);
+    if (std::isnan(aspect)) aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), axes);
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
     const double corrected = range_m - c;
     const double err = std::abs(corrected - model);
@@ -196,13 +213,16 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
 }
 
 bool AcousticEchoModel::body_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading) const {
+  return body_inside_cone(ranger, xy, HeadingAxes(heading));
+}
+
+bool AcousticEchoModel::body_inside_cone(int ranger, const Eigen::Vector2d& xy, const HeadingAxes& axes) const {
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
-  const HeadingAxes axes(heading);
   for (HullPart part : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
     double q[3];
     const double r = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     if (r < b.min_range_m || r > b.max_range_m) continue;
-    if (cos_off_axis(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2])) > b.cos_inner_edge) return true;
+    if (cos_off_axis_exceeds(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2]), b.cos_inner_edge)) return true;
   }
   return false;
 }

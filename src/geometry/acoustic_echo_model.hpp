@@ -76,9 +76,13 @@ class AcousticEchoModel {
   /// within `gate_m` + gate_sigma sigma; std::nullopt when none is.
   std::optional<EchoAssociation> associate(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
                                            const AcousticCalibration& cal, double gate_m) const;
+  /// The same with the heading's axes computed already (they must be those of `heading_rad`).
+  std::optional<EchoAssociation> associate(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
+                                           const HeadingAxes& axes, const AcousticCalibration& cal, double gate_m) const;
   /// True when some part of the leader's body is inside ranger i's cone by more than the margin
   /// and within its range limits: such a beam must have heard the leader.
   bool body_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading_rad) const;
+  bool body_inside_cone(int ranger, const Eigen::Vector2d& xy, const HeadingAxes& axes) const;
   /// Angle [rad] from ranger i's axis to the nearest point of `part`.
   double part_off_axis_rad(int ranger, HullPart part, const Eigen::Vector2d& xy, double heading_rad) const;
   /// Range to the nearest point of `part` from ranger i (no correction).
@@ -88,6 +92,8 @@ class AcousticEchoModel {
   AcousticTrilaterationOptions options_;
   std::vector<AcousticBeam> beams_;
   double target_z_m_ = 0.0;
+  std::vector<double> heading_rad_;  ///< the hypotheses [rad]
+  bool distinct_headings_ = true;    ///< no two hypotheses within 2 deg: heading_index() may match exactly
 };
 
 /// An AcousticCalibration with the options' defaults for `rangers` rangers.

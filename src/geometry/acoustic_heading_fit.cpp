@@ -140,23 +140,29 @@ double robust_rho(const AcousticTrilaterationOptions& o, double s) { return Robu
 
 double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
                   const std::vector<EchoClass>& classes, const Eigen::Vector2d& xy, double heading,
-                  std::vector<std::optional<EchoAssociation>>* association, int* violations) {
+                  std::vector<std::optional<EchoAssociation>>* association, int* violations, int min_echoes) {
   const auto& o = model.options();
   double score = 0.0;
   int v = 0;
   if (association) association->assign(classes.size(), std::nullopt);
+  const HeadingAxes axes(heading);
+  // Candidates not yet associated; the pose is discarded once fewer than min_echoes can be.
+  int open = static_cast<int>(std::count(classes.begin(), classes.end(), EchoClass::kCandidate)), matched = 0;
   for (std::size_t i = 0; i < classes.size(); ++i) {
     const int ri = static_cast<int>(i);
     if (classes[i] == EchoClass::kCandidate) {
-      const auto a = model.associate(ri, ranges[ri], xy, heading, cal, o.association_gate_m);
+      --open;
+      const auto a = model.associate(ri, ranges[ri], xy, heading, axes, cal, o.association_gate_m);
       if (a) {
         const double res = (a->corrected_range_m - a->model_range_m) / a->sigma_m;
         score += 0.5 * robust_rho(o, res * res);
+        ++matched;
         if (association) (*association)[i] = a;
       } else {
         score += o.outlier_cost;
+        if (matched + open < min_echoes) return std::numeric_limits<double>::infinity();
       }
-    } else if (classes[i] == EchoClass::kBackground && model.body_inside_cone(ri, xy, heading)) {
+    } else if (classes[i] == EchoClass::kBackground && model.body_inside_cone(ri, xy, axes)) {
       score += o.outlier_cost;
       ++v;
     }
@@ -228,7 +234,7 @@ std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const Acou
   HeadingFit f;
   f.heading_rad = heading;
   f.xy = s;
-  f.score = score_pose(model, cal, ranges, classes, s, heading, &f.association);
+  f.score = score_pose(model, cal, ranges, classes, s, heading, &f.association, nullptr, 2);
   const int n = count_associated(f.association);
   if (n < 2) return std::nullopt;
   double mean = 0.0;
@@ -240,7 +246,7 @@ std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const Acou
   }
   HeadingFit g = f;
   g.xy = s + mean * away.normalized();
-  g.score = score_pose(model, cal, ranges, classes, g.xy, heading, &g.association);
+  g.score = score_pose(model, cal, ranges, classes, g.xy, heading, &g.association, nullptr, 2);
   if (count_associated(g.association) >= 2 && g.score < f.score) return g;
   return f;
 }

@@ -42,9 +42,12 @@ SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::Vector
 
 /// Scores a pose: robust cost of the associated echoes, outlier_cost per unexplained candidate,
 /// outlier_cost per background beam whose cone holds the body. Fills `association`.
+/// With `min_echoes` > 0 it stops, returning infinity, as soon as fewer than that many echoes
+/// could still be associated (a pose its caller would discard).
 double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
                   const std::vector<EchoClass>& classes, const Eigen::Vector2d& xy, double heading_rad,
-                  std::vector<std::optional<EchoAssociation>>* association = nullptr, int* violations = nullptr);
+                  std::vector<std::optional<EchoAssociation>>* association = nullptr, int* violations = nullptr,
+                  int min_echoes = 0);
 
 /// The seeds of one heading, scored: the sweep at the options' seed_coarse_step_deg, then at
 /// seed_step_deg around its best few bearings, then the pairwise points.

@@ -103,13 +103,17 @@ T hull_part_range(const LeaderHullOptions& h, HullPart part, const Eigen::Vector
   return hull_part_range(h, part, ranger_world_m, x, y, z_m, HeadingAxes(heading_rad), nearest_world);
 }
 
-/// Cosine of the angle between a unit beam axis and the direction from the ranger to `point`
-/// (1 when the point is at the ranger): comparing cosines spares the acos.
-inline double cos_off_axis(const Eigen::Vector3d& ranger, const Eigen::Vector3d& axis_unit, const Eigen::Vector3d& point) {
+/// True when the cosine of the angle between a unit beam axis and the direction from the ranger
+/// to `point` exceeds `cos_edge` (a point at the ranger has cosine 1): the point is strictly
+/// inside the cone of that cosine. Compared on squares, without the square root, division or acos
+/// of the angle itself: the estimator's innermost test.
+inline bool cos_off_axis_exceeds(const Eigen::Vector3d& ranger, const Eigen::Vector3d& axis_unit,
+                                 const Eigen::Vector3d& point, double cos_edge) {
   const Eigen::Vector3d v = point - ranger;
-  const double n = v.norm();
-  if (n < 1e-12) return 1.0;
-  return std::clamp(axis_unit.dot(v) / n, -1.0, 1.0);
+  const double n2 = v.squaredNorm();
+  if (n2 < 1e-24) return 1.0 > cos_edge;
+  const double dot = axis_unit.dot(v), c2n2 = cos_edge * cos_edge * n2;
+  return cos_edge >= 0 ? dot > 0 && dot * dot > c2n2 : dot >= 0 || dot * dot < c2n2;
 }
 
 /// The angle [rad] between a unit beam axis and the direction from the ranger to `point`.
@@ -122,12 +126,15 @@ inline double off_axis_rad(const Eigen::Vector3d& ranger, const Eigen::Vector3d&
 
 /// Aspect [rad, 0..pi]: angle between the leader's backward axis (-heading) and the horizontal
 /// direction from its reference point to the ranger; 0 when the ranger looks straight at the tail.
-inline double aspect_rad(const Eigen::Vector3d& ranger, double x, double y, double heading_rad) {
+inline double aspect_rad(const Eigen::Vector3d& ranger, double x, double y, const HeadingAxes& axes) {
   const double dx = ranger.x() - x, dy = ranger.y() - y;
   const double n = std::hypot(dx, dy);
   if (n < 1e-12) return 0.0;
-  const double bx = std::sin(heading_rad), by = -std::cos(heading_rad);  // backward
+  const double bx = -axes.fx, by = -axes.fy;  // backward
   return std::acos(std::clamp((dx * bx + dy * by) / n, -1.0, 1.0));
+}
+inline double aspect_rad(const Eigen::Vector3d& ranger, double x, double y, double heading_rad) {
+  return aspect_rad(ranger, x, y, HeadingAxes(heading_rad));
 }
 
 }  // namespace trifuse::geometry
