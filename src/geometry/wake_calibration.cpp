@@ -314,9 +314,11 @@ void WakeFitEstimator::fit(const LabelledSource& train) {
   }
   o.jet = wake::unpack(c.data());
   // Run the detector and the hypothesis fits on the training windows that pass it.
-  const double threshold = wake::detection_threshold(o.detection_false_alarm);
+  const double threshold =
+      wake::detection_threshold(o.detection_false_alarm, wake::detection_components(o.detection_variance));
   std::vector<bool> detected;
-  for (const auto& w : windows) detected.push_back(wake::detection_statistic(w.features, o.noise) >= threshold);
+  for (const auto& w : windows)
+    detected.push_back(wake::detection_statistic(w.features, o.noise, o.detection_variance) >= threshold);
   calibrate_priors(windows, detected, o);
   calibrate_location_priors(g, windows, detected, o);
   std::vector<Detected> det;

@@ -29,19 +29,46 @@ std::string window_features(const PressureWindow& window, std::size_t port_count
   out.mean_pa = p.rowwise().mean();
   const Eigen::MatrixXd diff = p.rightCols(n - 1) - p.leftCols(n - 1);
   out.fluct_pa = (diff.array().square().rowwise().sum() / (2.0 * static_cast<double>(n - 1))).sqrt();
+  out.var_pa2 = (p.colwise() - out.mean_pa).array().square().rowwise().sum() / static_cast<double>(n - 1);
   return {};
 }
 
-double detection_statistic(const WindowFeatures& f, const WakeNoise& noise) {
+double detection_statistic(const WindowFeatures& f, const WakeNoise& noise, bool with_variance) {
   const double zm = f.mean_of_ports_pa() / noise.ports_mean_sd_pa;
   const double zf = (f.fluct2_of_ports_pa2() - noise.ports_fluct2_pa2) / noise.ports_fluct2_sd_pa2;
   const double a = std::max(0.0, zm), b = std::max(0.0, zf);
-  return a * a + b * b;
+  if (!with_variance) return a * a + b * b;
+  const double zv = (f.var_of_ports_pa2() - noise.ports_var_pa2) / noise.ports_var_sd_pa2;
+  const double c = std::max(0.0, zv);
+  return a * a + b * b + c * c;
 }
 
-double detection_threshold(double alpha) {
-  auto tail = [](double t) { return 0.25 * std::exp(-0.5 * t) + 0.5 * std::erfc(std::sqrt(0.5 * t)); };
-  double lo = 0.0, hi = 200.0;  // tail() decreases from 0.75 at 0
+double chi2_survival(double t, int k) {
+  if (!(t > 0)) return 1.0;
+  const double x = 0.5 * t;
+  // Even k: e^-x sum_{j < k/2} x^j / j!. Odd k: erfc(sqrt x) + e^-x sum_{j=1}^{(k-1)/2} x^(j-1/2) / Gamma(j+1/2).
+  double sum = 0.0;
+  if (k % 2 == 0) {
+    double term = 1.0;
+    for (int j = 0; j < k / 2; ++j) sum += term, term *= x / (j + 1);
+    return std::exp(-x) * sum;
+  }
+  double term = std::sqrt(x) / std::tgamma(1.5);
+  for (int j = 1; j <= (k - 1) / 2; ++j) sum += term, term *= x / (j + 0.5);
+  return std::erfc(std::sqrt(x)) + std::exp(-x) * sum;
+}
+
+double detection_threshold(double alpha, int components) {
+  const int m = std::max(1, components);
+  auto tail = [m](double t) {
+    double p = 0.0, binom = 1.0;  // C(m, k)
+    for (int k = 1; k <= m; ++k) {
+      binom *= static_cast<double>(m - k + 1) / k;
+      p += binom * chi2_survival(t, k);
+    }
+    return p / std::pow(2.0, m);
+  };
+  double lo = 0.0, hi = 200.0;  // tail() decreases from 1 - 2^-m at 0
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
     (tail(mid) > alpha ? lo : hi) = mid;
@@ -70,7 +97,7 @@ std::pair<double, double> median_sd(const std::vector<double>& v) {
 
 WakeNoise robust_noise(const std::vector<WindowFeatures>& windows) {
   if (windows.size() < 8) throw std::invalid_argument("robust_noise: need at least 8 windows");
-  std::vector<double> port_mean, ports_mean, fluct, ports_fluct2;
+  std::vector<double> port_mean, ports_mean, fluct, ports_fluct2, ports_var;
   for (const auto& w : windows) {
     for (Eigen::Index k = 0; k < w.mean_pa.size(); ++k) {
       port_mean.push_back(w.mean_pa[k]);
@@ -78,6 +105,7 @@ WakeNoise robust_noise(const std::vector<WindowFeatures>& windows) {
     }
     ports_mean.push_back(w.mean_of_ports_pa());
     ports_fluct2.push_back(w.fluct2_of_ports_pa2());
+    ports_var.push_back(w.var_of_ports_pa2());
   }
   WakeNoise n;
   // The still-water mean is zero by construction (baseline removed): spread about zero.
@@ -88,6 +116,7 @@ WakeNoise robust_noise(const std::vector<WindowFeatures>& windows) {
   n.ports_mean_sd_pa = 1.4826 * median(abs_ports);
   std::tie(n.still_fluct_pa, n.fluct_sd_pa) = median_sd(fluct);
   std::tie(n.ports_fluct2_pa2, n.ports_fluct2_sd_pa2) = median_sd(ports_fluct2);
+  std::tie(n.ports_var_pa2, n.ports_var_sd_pa2) = median_sd(ports_var);
   return n;
 }
 

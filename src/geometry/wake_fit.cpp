@@ -51,6 +51,8 @@ std::vector<Problem> WakeNoise::validate() const {
   positive(p, fluct_sd_pa, "fluct_sd_pa");
   positive(p, ports_fluct2_pa2, "ports_fluct2_pa2");
   positive(p, ports_fluct2_sd_pa2, "ports_fluct2_sd_pa2");
+  positive(p, ports_var_pa2, "ports_var_pa2");
+  positive(p, ports_var_sd_pa2, "ports_var_sd_pa2");
   return p.take();
 }
 
@@ -155,11 +157,11 @@ double WakeFitEstimator::detection_statistic(const PressureWindow& window) const
   wake::WindowFeatures f;
   if (!wake::window_features(window, geometry_->ports.size(), options_, f).empty())
     return std::numeric_limits<double>::quiet_NaN();
-  return wake::detection_statistic(f, options_.noise);
+  return wake::detection_statistic(f, options_.noise, options_.detection_variance);
 }
 
 double WakeFitEstimator::detection_threshold() const {
-  return wake::detection_threshold(options_.detection_false_alarm);
+  return wake::detection_threshold(options_.detection_false_alarm, wake::detection_components(options_.detection_variance));
 }
 
 WakeHypothesisFit WakeFitEstimator::fit_hypothesis(const PressureWindow& window, int direction) const {
@@ -183,7 +185,7 @@ Estimate WakeFitEstimator::estimate_impl(const Observation& obs) {
   wake::WindowFeatures f;
   const std::string why = wake::window_features(*obs.pressure, geometry_->ports.size(), options_, f);
   if (!why.empty()) return Estimate::invalid(why, InvalidReason::kBadInput);
-  const double stat = wake::detection_statistic(f, options_.noise);
+  const double stat = wake::detection_statistic(f, options_.noise, options_.detection_variance);
   const double threshold = detection_threshold();
   if (!(stat >= threshold)) {
     std::ostringstream s;

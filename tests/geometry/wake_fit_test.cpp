@@ -322,6 +322,59 @@ TEST(WakeFit, DetectionThresholdHasItsFalseAlarmRate) {
   EXPECT_GT(wake::detection_threshold(0.001), wake::detection_threshold(0.01));
 }
 
+TEST(WakeFit, ChiSquareSurvivalHasItsTabulatedQuantiles) {
+  // The 95 % and 99.9 % quantiles of chi-square with 1, 2 and 3 degrees of freedom.
+  const double q95[3] = {3.841459, 5.991465, 7.814728}, q999[3] = {10.827566, 13.815511, 16.266236};
+  for (int k = 1; k <= 3; ++k) {
+    EXPECT_NEAR(wake::chi2_survival(q95[k - 1], k), 0.05, 1e-6) << k;
+    EXPECT_NEAR(wake::chi2_survival(q999[k - 1], k), 0.001, 1e-7) << k;
+  }
+  EXPECT_EQ(wake::chi2_survival(0.0, 3), 1.0);
+  // Three one-sided z-scores: the binomial mixture 3/8 chi2_1 + 3/8 chi2_2 + 1/8 chi2_3.
+  const double t = wake::detection_threshold(0.001, 3);
+  EXPECT_NEAR((3 * wake::chi2_survival(t, 1) + 3 * wake::chi2_survival(t, 2) + wake::chi2_survival(t, 3)) / 8, 0.001,
+              1e-9);
+  EXPECT_GT(t, wake::detection_threshold(0.001, 2));
+}
+
+// The still-water noise of synthetic_window, as fit() measures it: robust_noise over many windows.
+WakeNoise synthetic_noise(const SensorRig& rig) {
+  std::vector<wake::WindowFeatures> still;
+  for (unsigned long long seed = 100; seed < 160; ++seed) {
+    wake::WindowFeatures f;
+    const PressureWindow w{synthetic_window(rig, nullptr, seed), 0.5, 31.5};
+    EXPECT_EQ(wake::window_features(w, rig.pressure_ports.size(), WakeFitOptions{}, f), "");
+    still.push_back(f);
+  }
+  return wake::robust_noise(still);
+}
+
+TEST(WakeFit, TheVarianceTermDetectsALoadChangingThroughTheWindowThatTheDifferencesMiss) {
+  // Every port's load steps by 4 Pa halfway through the window, the window's mean unchanged (a
+  // far leader's wake arriving raises the mean too; here only the variance term can see it).
+  // The consecutive differences see one jump among 63; the variance about the mean sees the step.
+  const SensorRig rig = SensorRig::paper_default();
+  WakeFitOptions with = matched_options(), without = matched_options();
+  with.noise = without.noise = synthetic_noise(rig);
+  with.detection_variance = true;
+  const WakeFitEstimator on("on", with, rig), off("off", without, rig);
+  int detected_on = 0, detected_off = 0, false_alarms = 0;
+  for (unsigned long long seed = 1; seed <= 40; ++seed) {
+    Eigen::MatrixXd p = synthetic_window(rig, nullptr, seed);
+    const PressureWindow still{p, 0.5, 31.5};
+    false_alarms += on.detection_statistic(still) >= on.detection_threshold();
+    p.leftCols(32).array() -= 2.0;
+    p.rightCols(32).array() += 2.0;
+    const PressureWindow rising{p, 0.5, 31.5};
+    detected_on += on.detection_statistic(rising) >= on.detection_threshold();
+    detected_off += off.detection_statistic(rising) >= off.detection_threshold();
+  }
+  EXPECT_GE(detected_on, 36);
+  EXPECT_LE(detected_off, 4);
+  EXPECT_LE(false_alarms, 1);
+  EXPECT_GT(on.detection_threshold(), off.detection_threshold());  // three z-scores, not two
+}
+
 TEST(WakeFit, CloneGivesTheSameEstimate) {
   const SensorRig rig = SensorRig::paper_default();
   WakeFitEstimator est("wf", matched_options(), rig);

@@ -50,6 +50,8 @@ struct WakeNoise {
   double fluct_sd_pa = 0.35;          ///< SD of one port's fluctuation feature
   double ports_fluct2_pa2 = 9.0;      ///< the ports' average squared fluctuation in still water
   double ports_fluct2_sd_pa2 = 0.6;   ///< its SD
+  double ports_var_pa2 = 11.0;        ///< the ports' average window variance in still water
+  double ports_var_sd_pa2 = 1.1;      ///< its SD
 
   std::vector<Problem> validate() const;
   template <class V>
@@ -60,6 +62,8 @@ struct WakeNoise {
     v("fluct_sd_pa", fluct_sd_pa, "SD of one port's fluctuation feature [Pa]");
     v("ports_fluct2_pa2", ports_fluct2_pa2, "ports' average squared fluctuation in still water [Pa^2]");
     v("ports_fluct2_sd_pa2", ports_fluct2_sd_pa2, "SD of that average [Pa^2]");
+    v("ports_var_pa2", ports_var_pa2, "ports' average window variance (about each port's mean) in still water [Pa^2]");
+    v("ports_var_sd_pa2", ports_var_sd_pa2, "SD of that average [Pa^2]");
   }
 };
 
@@ -140,6 +144,11 @@ struct WakeFitOptions {
   /// few-pascal noise never repeats that long).
   int stuck_run_samples = 10;
   double detection_false_alarm = 0.001;  ///< still-water probability of declaring a wake
+  /// The detection test also scores the ports' window variance about their means: a far
+  /// leader's wake still arriving raises it, where the consecutive differences of the
+  /// fluctuation barely move. Off: the steady-jet model then misreads those far leaders' action
+  /// (docs/estimators.md, wake_fit).
+  bool detection_variance = false;
   /// A detected window whose best fit leaves squared normalized residuals (the jet model at the
   /// estimate's pose) above this factor times the 99th percentile of the training windows'
   /// (each fitted without its own location) is not a wake the model knows (a current, another
@@ -193,6 +202,8 @@ struct WakeFitOptions {
     v("max_plausible_pa", max_plausible_pa, "a port beyond this |relative pressure| is broken, the window unusable [Pa]");
     v("stuck_run_samples", stuck_run_samples, "identical trailing samples that mark a port as stuck");
     v("detection_false_alarm", detection_false_alarm, "still-water probability of declaring a wake");
+    v("detection_variance", detection_variance,
+      "the detection test also scores the ports' window variance (slow turbulence of a weak wake)");
     v("fit_gate_factor", fit_gate_factor,
       "a window fitting worse than this times the training windows' 99th percentile is invalid; 0: off");
     v("fit_gate_residual", fit_gate_residual, "calibrated bound on a fit's squared normalized residuals (inf: none)");
