@@ -251,8 +251,20 @@ std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const Acou
   return f;
 }
 
-// The seeds of one heading, scored: the sweep at the coarse step, then at the fine step within
-// one coarse step of the best few coarse bearings, then the pairwise points.
+// True when a scored pairwise seed explains every candidate echo below the options' skip score.
+bool pairs_pin_the_pose(const AcousticEchoModel& model, const std::vector<EchoClass>& classes,
+                        const std::vector<std::pair<double, HeadingFit>>& pairs) {
+  const double skip = model.options().sweep_skip_score;
+  if (!(skip > 0)) return false;
+  const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
+  return std::any_of(pairs.begin(), pairs.end(), [&](const auto& p) {
+    return p.first < skip && count_associated(p.second.association) == candidates;
+  });
+}
+
+// The seeds of one heading, scored: the pairwise points first, and when they do not pin the
+// pose (pairs_pin_the_pose), the sweep at the coarse step, then at the fine step within one
+// coarse step of the best few coarse bearings, ranked ahead of the pairwise points.
 std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal,
                                                         const Eigen::VectorXd& ranges,
                                                         const std::vector<EchoClass>& classes, double heading,
@@ -260,7 +272,10 @@ std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel&
   const auto& o = model.options();
   const double fine = o.seed_step_deg * M_PI / 180.0;
   const double coarse = std::max(fine, o.seed_coarse_step_deg * M_PI / 180.0);
-  std::vector<std::pair<double, HeadingFit>> ranked;
+  std::vector<std::pair<double, HeadingFit>> pairs, ranked;
+  for (const auto& p : seeds.points)
+    if (auto f = scored_seed(model, cal, ranges, classes, heading, p)) pairs.emplace_back(f->score, std::move(*f));
+  if (pairs_pin_the_pose(model, classes, pairs)) return pairs;
   auto add = [&](const Eigen::Vector2d& s) {
     if (auto f = scored_seed(model, cal, ranges, classes, heading, s)) ranked.emplace_back(f->score, std::move(*f));
   };
@@ -280,7 +295,7 @@ std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel&
             if (a >= seeds.lo_rad - 1e-9 && a <= seeds.hi_rad + 1e-9) add(seeds.at(a));
     }
   }
-  for (const auto& p : seeds.points) add(p);
+  for (auto& p : pairs) ranked.push_back(std::move(p));
   return ranked;
 }
 

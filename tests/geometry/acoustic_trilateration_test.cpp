@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "geometry/acoustic_echo_model.hpp"
+#include "geometry/acoustic_heading_fit.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/geometry/acoustic_trilateration.hpp"
 #include "trifuse/geometry/geometry_estimators.hpp"
@@ -109,6 +110,42 @@ TEST(AcousticTrilateration, PruningTheHeadingsFarBehindKeepsTheEstimateAndDecide
     EXPECT_TRUE(top == 1.0 || std::abs(top - 1.0 / 3) < 1e-12) << truth.transpose();
   }
   EXPECT_GT(decided, 0);
+}
+
+TEST(AcousticTrilateration, WherePairwiseSeedsExplainEveryEchoTheSweepIsSkippedAndTheEstimateStaysAsNearAndHonest) {
+  Scene scene;
+  AcousticTrilaterationOptions always = AcousticTrilaterationOptions{};
+  always.sweep_skip_score = 0.0;
+  const AcousticEchoModel skipping(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel sweeping(scene.rig, always, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, scene.rig.rangers.size());
+  AcousticTrilateration fast("acoustic", scene.rig, AcousticTrilaterationOptions{}), full("acoustic", scene.rig, always);
+  int skipped = 0;
+  for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(1.1, 2.9),
+                                       Eigen::Vector2d(0.9, 1.5), Eigen::Vector2d(1.0, 0.8)}) {
+    const Observation obs = scene.observe(truth);
+    std::vector<EchoClass> classes;
+    ASSERT_FALSE(skipping.classify(*obs.ranges, classes));
+    const SeedPositions seeds = seed_positions(skipping, obs.ranges->range_m, classes);
+    ASSERT_GT(seeds.radius_m, 0.0);
+    const RankedSeeds a = rank_seeds(skipping, cal, obs.ranges->range_m, classes, 0.0, seeds);
+    const RankedSeeds b = rank_seeds(sweeping, cal, obs.ranges->range_m, classes, 0.0, seeds);
+    // The full ranking is the sweep, then the pairwise seeds; the skipping one stops after them.
+    ASSERT_GT(b.seeds.size(), seeds.points.size() + 10) << truth.transpose();
+    const bool skip = a.seeds.size() <= seeds.points.size();
+    skipped += skip;
+    if (!skip) EXPECT_EQ(a.seeds.size(), b.seeds.size()) << truth.transpose();
+    const Estimate e = fast.estimate(obs), f = full.estimate(obs);
+    ASSERT_TRUE(e.valid && f.valid) << truth.transpose();
+    // Laterally the flat disc's pose lies in a shallow valley (the rangers are 18 cm apart), and
+    // the two searches may stop at different points of it: the skipping estimate must be as near
+    // and as honest as the full one, and inside the full one's 99.9 % ellipse.
+    const Eigen::Vector2d err = e.position_world_m - truth, diff = e.position_world_m - f.position_world_m;
+    EXPECT_LT(err.norm(), 0.04) << truth.transpose();
+    EXPECT_LT(err.dot(e.covariance_m2.inverse() * err), 13.8) << truth.transpose();
+    EXPECT_LT(diff.dot(f.covariance_m2.inverse() * diff), 13.8) << truth.transpose();
+  }
+  EXPECT_GE(skipped, 3);
 }
 
 TEST(AcousticTrilateration, ALatestPingThePreviousOnesOutvoteIsNotUsed) {
@@ -220,13 +257,15 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
   o.heading_prune_cost = kNaN;
   o.ping_agreement_m = -1;
   o.heading_temperature = 0;
+  o.sweep_skip_score = -1;
   const auto problems = o.validate();
   std::set<std::string> keys;
   for (const auto& p : problems) keys.insert(p.key);
   for (const char* k : {"hull.hull_diameter_m", "heading_hypotheses_deg[1]", "noise.sigma_floor_m", "loss_scale_sigma",
-                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost", "ping_agreement_m", "heading_temperature"})
+                        "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost", "ping_agreement_m", "heading_temperature",
+                        "sweep_skip_score"})
     EXPECT_EQ(keys.count(k), 1u) << k;
-  EXPECT_EQ(problems.size(), 10u);
+  EXPECT_EQ(problems.size(), 11u);
   EXPECT_TRUE(AcousticTrilaterationOptions{}.validate().empty());
   EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
 }

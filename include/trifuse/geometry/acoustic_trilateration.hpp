@@ -134,6 +134,11 @@ struct AcousticTrilaterationOptions {
   int starts = 3;                       ///< distinct starting positions refined per heading hypothesis
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
+  /// A heading skips the bearing sweep when one of the range circles' pairwise intersections,
+  /// after its radial step, explains every candidate echo at a score below this (5: half an
+  /// unexplained echo's cost). The sweep finds the bearing where the circles do not pin it; where
+  /// they do, it costs half the estimator's time and finds no better pose. 0: always sweep.
+  double sweep_skip_score = 5.0;
   /// A heading whose best seed scores this many heading temperatures worse than the best seed
   /// of all is not refined (its posterior weight would be below e^-7.5).
   double heading_prune_cost = 7.5;
@@ -183,6 +188,8 @@ struct AcousticTrilaterationOptions {
     v("seed_step_deg", seed_step_deg, "bearing step of the starting-position sweep [deg]");
     v("seed_coarse_step_deg", seed_coarse_step_deg,
       "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
+    v("sweep_skip_score", sweep_skip_score,
+      "a heading skips the bearing sweep when a pairwise range-circle seed explains every candidate echo below this score; 0: always sweep");
     v("heading_prune_cost", heading_prune_cost,
       "a heading whose best seed scores this many heading temperatures above the best seed of all is not refined; inf: refine all");
     v("heading_temperature", heading_temperature,
