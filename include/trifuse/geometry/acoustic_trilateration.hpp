@@ -131,7 +131,7 @@ struct AcousticTrilaterationOptions {
   double local_offset_prior_weight = 0.2; ///< kernel weight of "no local offset" (shrinks sparse estimates)
   bool direction_from_heading = true;   ///< direction probabilities from the heading posterior
   int max_iterations = 25;              ///< Ceres iterations per solve
-  int starts = 3;                       ///< distinct starting positions refined per heading hypothesis
+  int starts = 2;                       ///< distinct starting positions refined per heading hypothesis
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
   /// A heading skips the bearing sweep when one of the range circles' pairwise intersections,
