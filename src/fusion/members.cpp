@@ -26,6 +26,13 @@ Members::Members(const YAML::Node& list, const EstimatorSpec& spec, const std::s
         spec.registry->create(list[i], *spec.rig, spec.source, join(spec.path, key) + "[" + std::to_string(i) + "]", memo_));
     nodes_.push_back(list[i]);
   }
+  // The report, the gate's choices and the saved pipeline tell members apart by name.
+  for (std::size_t i = 0; i < list_.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (list_[i]->name() == list_[j]->name())
+        throw ConfigError({config::location(spec.source, list[i]) + ": " + join(spec.path, key) + "[" +
+                           std::to_string(i) + "]: member name '" + list_[i]->name() + "' is used by " + key + "[" +
+                           std::to_string(j) + "] too: give one a `name:`"});
   for (const auto& e : list_)
     if (e->pressure_window() != list_.front()->pressure_window())
       throw ConfigError({where + ": members " + list_.front()->name() + " and " + e->name() +

@@ -139,6 +139,15 @@ TEST(GatedFusion, MembersAreValidatedWithTheirPath) {
     EXPECT_NE(std::string(e.what()).find("members[0].nedds"), std::string::npos) << e.what();
   }
   EXPECT_THROW(make("type: gated\nmembers: []\n"), ConfigError);
+  // Two members of one type and no names: the report could not tell them apart.
+  try {
+    make("type: gated\nmembers:\n  - {type: scripted, needs: camera}\n  - {type: scripted, needs: acoustic}\n");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("members[1]: member name 'scripted' is used by members[0] too"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(make("type: gated\nmembers:\n  - {type: nonesuch}\n"), ConfigError);
 }
 
