@@ -84,7 +84,7 @@ struct Frames {
   std::vector<trifuse::GroundTruth> truth;
 };
 
-// The small simulated dataset (removed at exit), or TRIFUSE_BENCH_DATASET.
+// The small simulated dataset (in a temporary directory, removed once read), or TRIFUSE_BENCH_DATASET.
 const Frames& frames() {
   static const Frames f = [] {
     namespace fs = std::filesystem;
