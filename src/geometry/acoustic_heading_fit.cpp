@@ -251,12 +251,15 @@ std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const Acou
   return f;
 }
 
-// True when a scored pairwise seed explains every candidate echo below the options' skip score.
+// True when a scored pairwise seed explains every candidate echo, three or more, below the
+// options' skip score. Two range circles always meet where they meet: two echoes explained are
+// no evidence that the pose is the right one, and the sweep looks for the others.
 bool pairs_pin_the_pose(const AcousticEchoModel& model, const std::vector<EchoClass>& classes,
                         const std::vector<std::pair<double, HeadingFit>>& pairs) {
   const double skip = model.options().sweep_skip_score;
   if (!(skip > 0)) return false;
   const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
+  if (candidates < 3) return false;
   return std::any_of(pairs.begin(), pairs.end(), [&](const auto& p) {
     return p.first < skip && count_associated(p.second.association) == candidates;
   });

@@ -135,9 +135,10 @@ struct AcousticTrilaterationOptions {
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
   /// A heading skips the bearing sweep when one of the range circles' pairwise intersections,
-  /// after its radial step, explains every candidate echo at a score below this (5: half an
-  /// unexplained echo's cost). The sweep finds the bearing where the circles do not pin it; where
-  /// they do, it costs half the estimator's time and finds no better pose. 0: always sweep.
+  /// after its radial step, explains every candidate echo, three or more, at a score below this
+  /// (5: half an unexplained echo's cost). The sweep finds the bearing where the circles do not
+  /// pin it; where they do, it costs half the estimator's time and finds no better pose. Two
+  /// echoes always meet at their intersection, so two beams always sweep. 0: always sweep.
   double sweep_skip_score = 5.0;
   /// A heading whose best seed scores this many heading temperatures worse than the best seed
   /// of all is not refined (its posterior weight would be below e^-7.5).
