@@ -4,6 +4,7 @@
 
 #include <ceres/numeric_diff_cost_function.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -134,6 +135,28 @@ TEST(LeaderHullModel, PostIsAVerticalCylinderBesideTheHull) {
   const double expected = std::hypot(x + h.post_lateral_m - kRanger.x(), y + h.post_along_m - kRanger.y()) - 0.5 * h.post_diameter_m;
   EXPECT_NEAR(r, expected, 1e-9);
   EXPECT_NEAR(q[2], kRanger.z(), 1e-12);  // the nearest point is at the ranger's depth
+}
+
+TEST(LeaderHullModel, TheConeTestOnSquaresAgreesWithTheAngle) {
+  // cos_off_axis_exceeds(c) must say angle < acos(c), for edges narrower and wider than 90 deg,
+  // points in every direction (behind the ranger too) and the point at the ranger itself.
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, 1.0, -0.1).normalized();
+  int checked = 0;
+  for (double edge_deg : {5.0, 18.0, 19.5, 60.0, 89.0, 91.0, 120.0})
+    for (double az = -180.0; az < 180.0; az += 7.0)
+      for (double el : {-60.0, -10.0, 0.0, 25.0}) {
+        const double a = az * M_PI / 180, e = el * M_PI / 180;
+        const Eigen::Vector3d v(std::cos(e) * std::sin(a), std::cos(e) * std::cos(a), std::sin(e));
+        const Eigen::Vector3d p = kRanger + 0.7 * v;
+        const double angle = std::acos(std::clamp(axis.dot(v), -1.0, 1.0));
+        const double c = std::cos(edge_deg * M_PI / 180);
+        if (std::abs(angle - edge_deg * M_PI / 180) < 1e-9) continue;  // on the edge: either answer
+        EXPECT_EQ(cos_off_axis_exceeds(kRanger, axis, p, c), angle < edge_deg * M_PI / 180)
+            << "edge " << edge_deg << " az " << az << " el " << el;
+        ++checked;
+      }
+  EXPECT_GT(checked, 1000);
+  EXPECT_TRUE(cos_off_axis_exceeds(kRanger, axis, kRanger, std::cos(0.3)));  // at the ranger: cosine 1
 }
 
 }  // namespace
