@@ -148,6 +148,24 @@ TEST(AcousticTrilateration, WherePairwiseSeedsExplainEveryEchoTheSweepIsSkippedA
   EXPECT_GE(skipped, 3);
 }
 
+TEST(AcousticEchoModel, TheHeadingIndexIsTheFirstHypothesisWithinOneDegree) {
+  const SensorRig rig = SensorRig::paper_default();
+  const double deg = M_PI / 180.0;
+  const AcousticEchoModel spread(rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(spread.heading_index(AcousticTrilaterationOptions{}.heading_hypotheses_deg[k] * deg), k);
+  EXPECT_EQ(spread.heading_index(0.6 * deg), 1);
+  EXPECT_EQ(spread.heading_index(-44.5 * deg), 2);
+  EXPECT_EQ(spread.heading_index((45.0 - 360.0) * deg), 0);  // angles wrap
+  EXPECT_EQ(spread.heading_index(10.0 * deg), -1);
+  // Two hypotheses half a degree apart: the second's own angle is within 1 deg of the first,
+  // and the first wins, as the search defines it (no shortcut by equality).
+  AcousticTrilaterationOptions close;
+  close.heading_hypotheses_deg = {0.0, 0.5};
+  const AcousticEchoModel tight(rig, close, EnvironmentMap::from_pool({}));
+  EXPECT_EQ(tight.heading_index(0.5 * deg), 0);
+  EXPECT_EQ(tight.heading_index(1.2 * deg), 1);
+}
+
 TEST(AcousticTrilateration, ALatestPingThePreviousOnesOutvoteIsNotUsed) {
   Scene scene;
   const Eigen::Vector2d truth(1.05, 1.0);
