@@ -105,9 +105,8 @@ int AcousticEchoModel::heading_index(double heading) const {
   if (distinct_headings_)
     for (std::size_t k = 0; k < heading_rad_.size(); ++k)
       if (heading == heading_rad_[k]) return static_cast<int>(k);
-  const auto& h = options_.heading_hypotheses_deg;
-  for (std::size_t k = 0; k < h.size(); ++k)
-    if (std::abs(std::remainder(heading - h[k] * kDeg, 2 * M_PI)) < 1.0 * kDeg) return static_cast<int>(k);
+  for (std::size_t k = 0; k < heading_rad_.size(); ++k)
+    if (std::abs(std::remainder(heading - heading_rad_[k], 2 * M_PI)) < 1.0 * kDeg) return static_cast<int>(k);
   return -1;
 }
 

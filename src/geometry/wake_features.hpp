@@ -46,6 +46,10 @@ inline int detection_components(bool with_variance) { return with_variance ? 3 :
 /// probability sum over k of C(m, k) / 2^m P(chi2_k > t) (for m = 2:
 /// 0.25 exp(-t/2) + 0.5 erfc(sqrt(t/2))).
 double detection_threshold(double alpha, int components = 2);
+/// The threshold the options' detection test uses: their false-alarm rate, 2 or 3 terms.
+inline double detection_threshold(const WakeFitOptions& o) {
+  return detection_threshold(o.detection_false_alarm, detection_components(o.detection_variance));
+}
 /// P(chi-square with k degrees of freedom > t), for k >= 1 (closed forms for integer k).
 double chi2_survival(double t, int k);
 

@@ -142,6 +142,7 @@ WakeFitEstimator::WakeFitEstimator(std::string name, WakeFitOptions options, con
   }
   auto g = std::make_shared<Geometry>();
   g->ports = wake::port_geometry(rig, options_);
+  g->detection_threshold = wake::detection_threshold(options_);
   geometry_ = std::move(g);
 }
 
@@ -160,9 +161,7 @@ double WakeFitEstimator::detection_statistic(const PressureWindow& window) const
   return wake::detection_statistic(f, options_.noise, options_.detection_variance);
 }
 
-double WakeFitEstimator::detection_threshold() const {
-  return wake::detection_threshold(options_.detection_false_alarm, wake::detection_components(options_.detection_variance));
-}
+double WakeFitEstimator::detection_threshold() const { return geometry_->detection_threshold; }
 
 WakeHypothesisFit WakeFitEstimator::fit_hypothesis(const PressureWindow& window, int direction) const {
   wake::WindowFeatures f;

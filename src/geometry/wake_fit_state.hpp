@@ -8,6 +8,8 @@ namespace trifuse::geometry {
 
 struct WakeFitEstimator::Geometry {
   wake::PortGeometry ports;
+  /// The detection threshold of the options (fit() keeps the false-alarm rate and the terms).
+  double detection_threshold = 0.0;
 };
 
 }  // namespace trifuse::geometry
