@@ -37,6 +37,7 @@ HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFi
   }
   if (classes == nullptr) return h;
   const double margin = o.cone_margin_deg * M_PI / 180.0;
+  int range_index = 0;  // the range residual of beam i, when it has one (the order above)
   for (std::size_t i = 0; i < classes->size(); ++i) {
     const AcousticBeam& b = model.beams()[i];
     BeamConeCost c;
@@ -50,12 +51,14 @@ HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFi
       c.set_edge(b.half_angle_rad + margin);
       c.inside = true;
       h.cones.push_back(c);
+      h.cone_range.push_back(range_index++);
     } else if ((*classes)[i] == EchoClass::kBackground) {
       c.set_edge(b.half_angle_rad - margin);
       c.inside = false;
       for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
         c.part = p;
         h.cones.push_back(c);
+        h.cone_range.push_back(-1);
       }
     }
   }

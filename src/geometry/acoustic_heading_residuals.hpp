@@ -60,6 +60,9 @@ struct HeadingResiduals {
   enum { NUM_PARAMETERS = 2 };
   std::vector<EchoRangeCost> ranges;
   std::vector<BeamConeCost> cones;
+  /// Empty, or one per cone: the index of the range residual of the same ranger, part, depth and
+  /// heading, whose nearest point the cone then reuses (-1: none; the cone computes its own).
+  std::vector<int> cone_range;
   RobustLoss loss;
   HeadingAxes axes{0.0};  ///< of the heading every term shares
 
@@ -67,12 +70,22 @@ struct HeadingResiduals {
 
   template <class T>
   bool operator()(const T* position_xy, T* residual) const {
+    constexpr std::size_t kShared = 16;  // more range residuals than this: each cone computes its own point
+    const bool share = cone_range.size() == cones.size() && ranges.size() <= kShared;
+    T nearest[kShared][3];
     for (std::size_t i = 0; i < ranges.size(); ++i) {
       T r;
-      ranges[i].evaluate(position_xy, axes, &r);
+      ranges[i].evaluate(position_xy, axes, &r, share ? nearest[i] : nullptr);
       residual[i] = loss.robustify(r);
     }
-    for (std::size_t k = 0; k < cones.size(); ++k) cones[k].evaluate(position_xy, axes, residual + ranges.size() + k);
+    for (std::size_t k = 0; k < cones.size(); ++k) {
+      T* out = residual + ranges.size() + k;
+      const int j = share ? cone_range[k] : -1;
+      if (j >= 0 && static_cast<std::size_t>(j) < ranges.size())
+        cones[k].evaluate_nearest(nearest[j], out);
+      else
+        cones[k].evaluate(position_xy, axes, out);
+    }
     return true;
   }
 

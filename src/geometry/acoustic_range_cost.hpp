@@ -35,10 +35,12 @@ struct EchoRangeCost {
   bool operator()(const T* const position_xy, T* residual) const {
     return evaluate(position_xy, HeadingAxes(heading_rad), residual);
   }
-  /// operator() with the heading's axes precomputed (they must be those of heading_rad).
+  /// operator() with the heading's axes precomputed (they must be those of heading_rad). When
+  /// `nearest_world` is given it receives the part's nearest point (world frame, 3 values).
   template <class T>
-  bool evaluate(const T* const position_xy, const HeadingAxes& axes, T* residual) const {
-    const T model = hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes);
+  bool evaluate(const T* const position_xy, const HeadingAxes& axes, T* residual, T* nearest_world = nullptr) const {
+    const T model =
+        hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes, nearest_world);
     residual[0] = (T(corrected_range_m) - model) / T(sigma_m);
     return true;
   }
@@ -81,10 +83,17 @@ struct BeamConeCost {
   /// operator() with the heading's axes precomputed (they must be those of heading_rad).
   template <class T>
   bool evaluate(const T* const position_xy, const HeadingAxes& axes, T* residual) const {
-    using std::atan2;
-    using std::sqrt;
     T q[3];
     hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes, q);
+    return evaluate_nearest(q, residual);
+  }
+  /// The residual from the part's nearest point (world frame, as hull_part_range gives it for
+  /// this cost's part, ranger, depth and heading): lets a range residual of the same part and
+  /// ranger share that computation.
+  template <class T>
+  bool evaluate_nearest(const T* q, T* residual) const {
+    using std::atan2;
+    using std::sqrt;
     const T vx = q[0] - T(ranger_world_m.x()), vy = q[1] - T(ranger_world_m.y()), vz = q[2] - T(ranger_world_m.z());
     const T dot = vx * axis_world.x() + vy * axis_world.y() + vz * axis_world.z();
     // Most constraints hold: decide on the cosines (no atan2) and take the angle only beyond the edge.

@@ -81,6 +81,29 @@ TEST(HeadingResiduals, JacobianMatchesCentralDifferences) {
     }
 }
 
+// A cone of the same ranger and part as a range residual reuses that residual's nearest point
+// (cone_range): the residuals and the Jacobian are those of the cone computing its own, exactly,
+// inside the cone and beyond its edge.
+TEST(HeadingResiduals, ConesSharingTheRangesNearestPointGiveTheSameValuesAndJacobian) {
+  for (double heading : {0.0, 0.6, -0.7}) {
+    HeadingResiduals own = problem({1.02, 1.4}, heading, 0.05, AcousticLoss::kCauchy);
+    for (std::size_t i = 0; i < own.ranges.size(); ++i) own.cones[i].part = own.ranges[i].part;
+    HeadingResiduals shared = own;
+    shared.cone_range = {0, 1, 2, -1};
+    int beyond = 0;
+    for (const Eigen::Vector2d& xy : {Eigen::Vector2d(1.0, 1.38), Eigen::Vector2d(1.4, 1.1), Eigen::Vector2d(0.5, 0.9)}) {
+      Eigen::VectorXd r0(own.NumResiduals()), r1(own.NumResiduals());
+      Eigen::MatrixXd J0(own.NumResiduals(), 2), J1(own.NumResiduals(), 2);
+      ASSERT_TRUE(Function(own)(xy.data(), r0.data(), J0.data()));
+      ASSERT_TRUE(Function(shared)(xy.data(), r1.data(), J1.data()));
+      EXPECT_EQ(r0, r1) << "at " << xy.transpose();
+      EXPECT_EQ(J0, J1) << "at " << xy.transpose();
+      for (std::size_t k = 0; k < 3; ++k) beyond += r0[static_cast<Eigen::Index>(own.ranges.size() + k)] > 0 ? 1 : 0;
+    }
+    EXPECT_GT(beyond, 0) << "no shared cone was tested beyond its edge";
+  }
+}
+
 // The same range residual blocks and loss as a ceres::Problem.
 void as_ceres_problem(const HeadingResiduals& h, double* xy, ceres::LossFunction* loss, ceres::Problem& p) {
   for (const EchoRangeCost& c : h.ranges) p.AddResidualBlock(EchoRangeCost::create(c), loss, xy);
