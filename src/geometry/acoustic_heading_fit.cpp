@@ -254,18 +254,22 @@ std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const Acou
   return f;
 }
 
-// True when a scored pairwise seed explains every candidate echo, three or more, below the
-// options' skip score. Two range circles always meet where they meet: two echoes explained are
-// no evidence that the pose is the right one, and the sweep looks for the others.
+// True when `fit` explains every candidate echo, three or more, at a score below `skip` (> 0):
+// the pose is pinned. Two range circles always meet where they meet: two echoes explained are
+// no evidence that the pose is the right one.
+bool pins_the_pose(const std::vector<EchoClass>& classes, const HeadingFit& fit, double score, double skip) {
+  if (!(skip > 0) || !(score < skip)) return false;
+  const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
+  return candidates >= 3 && count_associated(fit.association) == candidates;
+}
+
+// True when a scored pairwise seed pins the pose below the options' sweep_skip_score: the
+// sweep, which looks for the bearing the circles leave open, is not needed.
 bool pairs_pin_the_pose(const AcousticEchoModel& model, const std::vector<EchoClass>& classes,
                         const std::vector<std::pair<double, HeadingFit>>& pairs) {
   const double skip = model.options().sweep_skip_score;
-  if (!(skip > 0)) return false;
-  const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
-  if (candidates < 3) return false;
-  return std::any_of(pairs.begin(), pairs.end(), [&](const auto& p) {
-    return p.first < skip && count_associated(p.second.association) == candidates;
-  });
+  return std::any_of(pairs.begin(), pairs.end(),
+                     [&](const auto& p) { return pins_the_pose(classes, p.second, p.first, skip); });
 }
 
 // The seeds of one heading, scored: the pairwise points first, and when they do not pin the
@@ -326,7 +330,9 @@ double RankedSeeds::best_score() const {
 
 HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
                         const std::vector<EchoClass>& classes, const RankedSeeds& ranked, bool covariance) {
-  // Refine the best few distinct seeds and keep the best result.
+  // Refine the best few distinct seeds and keep the best result; stop once it pins the pose
+  // (start_skip_score).
+  const double skip = model.options().start_skip_score;
   HeadingFit best;
   best.heading_rad = ranked.heading_rad;
   best.score = std::numeric_limits<double>::infinity();
@@ -342,7 +348,9 @@ HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibratio
     tried.push_back(start.xy);
     HeadingFit f = refine(model, cal, ranges, classes, start);
     if (f.solved && f.score < best.score) best = std::move(f);
+    if (best.solved && pins_the_pose(classes, best, best.score, skip)) break;
   }
+  best.refined_starts = static_cast<int>(tried.size());
   if (best.solved && covariance) heading_fit_covariance(model, best);
   return best;
 }

@@ -23,6 +23,7 @@ struct HeadingFit {
   double score = 0.0;                        ///< negative log-likelihood: robust cost + outliers + cone violations
   int target_echoes = 0;                     ///< echoes explained by the leader
   int cone_violations = 0;                   ///< background-only beams whose cone holds the body
+  int refined_starts = 0;                    ///< starting positions refine_seeds() refined to reach it
   std::vector<std::optional<EchoAssociation>> association;  ///< per ranger
 };
 

@@ -148,6 +148,8 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
   p.require(starts >= 1 && starts <= 50, "starts", "must be in [1, 50] (got " + std::to_string(starts) + ")");
   p.require(std::isfinite(sweep_skip_score) && sweep_skip_score >= 0, "sweep_skip_score",
             "must be >= 0 (0: always sweep) (got " + format_number(sweep_skip_score) + ")");
+  p.require(std::isfinite(start_skip_score) && start_skip_score >= 0, "start_skip_score",
+            "must be >= 0 (0: refine every start) (got " + format_number(start_skip_score) + ")");
   p.require(std::isfinite(heading_temperature) && heading_temperature > 0, "heading_temperature",
             "must be > 0 (got " + format_number(heading_temperature) + ")");
   p.require(!std::isnan(heading_prune_cost) && heading_prune_cost >= 0, "heading_prune_cost",

@@ -148,6 +148,47 @@ TEST(AcousticTrilateration, WherePairwiseSeedsExplainEveryEchoTheSweepIsSkippedA
   EXPECT_GE(skipped, 3);
 }
 
+// start_skip_score: once a refined start pins the pose (every candidate echo, 3 or more,
+// explained below the score) the heading's other starts are not refined. The result is then
+// exactly the one-start result, and otherwise exactly the every-start result.
+TEST(AcousticTrilateration, AStartThatPinsThePoseEndsTheHeadingsRefinement) {
+  Scene scene;
+  AcousticTrilaterationOptions every, one;
+  every.start_skip_score = 0.0;
+  one.starts = 1;
+  const AcousticEchoModel skipping(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel all_starts(scene.rig, every, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel one_start(scene.rig, one, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, scene.rig.rangers.size());
+  const double skip = AcousticTrilaterationOptions{}.start_skip_score;
+  int pinned = 0, open = 0, saved = 0;
+  for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(1.1, 2.9),
+                                       Eigen::Vector2d(0.9, 1.5), Eigen::Vector2d(1.0, 0.8)}) {
+    const Observation obs = scene.observe(truth);
+    std::vector<EchoClass> classes;
+    ASSERT_FALSE(skipping.classify(*obs.ranges, classes));
+    const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
+    const SeedPositions seeds = seed_positions(skipping, obs.ranges->range_m, classes);
+    for (double heading : {-M_PI / 4, 0.0, M_PI / 4}) {
+      const RankedSeeds r = rank_seeds(skipping, cal, obs.ranges->range_m, classes, heading, seeds);
+      const HeadingFit s = refine_seeds(skipping, cal, obs.ranges->range_m, classes, r, false);
+      const HeadingFit a = refine_seeds(all_starts, cal, obs.ranges->range_m, classes, r, false);
+      const HeadingFit f = refine_seeds(one_start, cal, obs.ranges->range_m, classes, r, false);
+      ASSERT_TRUE(s.solved && a.solved && f.solved) << truth.transpose() << " heading " << heading;
+      const bool pins = candidates >= 3 && f.target_echoes == candidates && f.score < skip;
+      (pins ? pinned : open) += 1;
+      const HeadingFit& expected = pins ? f : a;
+      EXPECT_EQ(s.xy, expected.xy) << truth.transpose() << " heading " << heading;
+      EXPECT_EQ(s.score, expected.score) << truth.transpose() << " heading " << heading;
+      EXPECT_EQ(s.refined_starts, pins ? 1 : a.refined_starts) << truth.transpose() << " heading " << heading;
+      saved += pins && a.refined_starts > 1;
+    }
+  }
+  EXPECT_GE(pinned, 8);
+  EXPECT_GE(open, 1);
+  EXPECT_GE(saved, 1);  // pinned headings that had a second distinct start to skip
+}
+
 TEST(AcousticEchoModel, TheHeadingIndexIsTheFirstHypothesisWithinOneDegree) {
   const SensorRig rig = SensorRig::paper_default();
   const double deg = M_PI / 180.0;
@@ -276,14 +317,15 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
   o.ping_agreement_m = -1;
   o.heading_temperature = 0;
   o.sweep_skip_score = -1;
+  o.start_skip_score = kNaN;
   const auto problems = o.validate();
   std::set<std::string> keys;
   for (const auto& p : problems) keys.insert(p.key);
   for (const char* k : {"hull.hull_diameter_m", "heading_hypotheses_deg[1]", "noise.sigma_floor_m", "loss_scale_sigma",
                         "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost", "ping_agreement_m", "heading_temperature",
-                        "sweep_skip_score"})
+                        "sweep_skip_score", "start_skip_score"})
     EXPECT_EQ(keys.count(k), 1u) << k;
-  EXPECT_EQ(problems.size(), 11u);
+  EXPECT_EQ(problems.size(), 12u);
   EXPECT_TRUE(AcousticTrilaterationOptions{}.validate().empty());
   EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
 }

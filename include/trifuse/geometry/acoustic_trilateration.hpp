@@ -140,6 +140,11 @@ struct AcousticTrilaterationOptions {
   /// pin it; where they do, it costs half the estimator's time and finds no better pose. Two
   /// echoes always meet at their intersection, so two beams always sweep. 0: always sweep.
   double sweep_skip_score = 5.0;
+  /// A heading's remaining starts are not refined once a refined start explains every
+  /// candidate echo, three or more, at a score below this: the pose is pinned the way
+  /// sweep_skip_score means, and a second start in the same valley costs as much as the first.
+  /// 0: refine every start.
+  double start_skip_score = 5.0;
   /// A heading whose best seed scores this many heading temperatures worse than the best seed
   /// of all is not refined (its posterior weight would be below e^-7.5).
   double heading_prune_cost = 7.5;
@@ -191,6 +196,8 @@ struct AcousticTrilaterationOptions {
       "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
     v("sweep_skip_score", sweep_skip_score,
       "a heading skips the bearing sweep when a pairwise range-circle seed explains every candidate echo below this score; 0: always sweep");
+    v("start_skip_score", start_skip_score,
+      "a heading's other starts are not refined once a refined start explains every candidate echo (3 or more) below this score; 0: refine every start");
     v("heading_prune_cost", heading_prune_cost,
       "a heading whose best seed scores this many heading temperatures above the best seed of all is not refined; inf: refine all");
     v("heading_temperature", heading_temperature,
