@@ -1,6 +1,10 @@
 #include "trifuse/core/estimator_registry.hpp"
 
 #include <filesystem>
+#include <mutex>
+#include <set>
+
+#include <spdlog/spdlog.h>
 
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
@@ -12,9 +16,10 @@ EstimatorRegistry& EstimatorRegistry::global() {
   return registry;
 }
 
-void EstimatorRegistry::add(const std::string& type, const std::string& description, Factory factory) {
+void EstimatorRegistry::add(const std::string& type, const std::string& description, Factory factory,
+                            Defaults defaults) {
   if (type.empty()) throw ConfigError({"estimator registry: empty type name"});
-  if (!entries_.emplace(type, Entry{description, std::move(factory)}).second)
+  if (!entries_.emplace(type, Entry{description, std::move(factory), std::move(defaults)}).second)
     throw ConfigError({"estimator registry: type '" + type + "' is registered twice"});
 }
 
@@ -73,6 +78,44 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
 
 namespace {
 
+// The keys of the mapping `defaults` that `config` lacks, as dotted paths under `prefix` with the
+// default each takes; nested mappings are compared key by key, everything else as a whole.
+void absent_keys(const YAML::Node& defaults, const YAML::Node& config, const std::string& prefix,
+                 std::vector<std::string>& out) {
+  for (const auto& kv : defaults) {
+    const std::string key = kv.first.Scalar();
+    if (key == "type" || key == "name" || key == "member" || key == "members") continue;
+    const YAML::Node have = config[key];
+    if (!have.IsDefined()) {
+      if (kv.second.IsNull()) continue;  // an optional that is unset by default
+      YAML::Emitter value;
+      value << YAML::Flow << kv.second;
+      out.push_back(prefix + key + ": " + value.c_str());
+    } else if (kv.second.IsMap() && have.IsMap()) {
+      absent_keys(kv.second, have, prefix + key + ".", out);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> EstimatorRegistry::absent_options(const YAML::Node& config) const {
+  std::vector<std::string> out;
+  if (!config.IsMap() || !config["type"].IsDefined() || !config["type"].IsScalar()) return out;
+  const auto it = entries_.find(config["type"].Scalar());
+  if (it != entries_.end() && it->second.defaults) absent_keys(it->second.defaults(), config, "", out);
+  const auto member = [&](const YAML::Node& m, const std::string& prefix) {
+    for (const std::string& k : absent_options(m)) out.push_back(prefix + k);
+  };
+  const YAML::Node one = config["member"], many = config["members"];  // yaml-cpp: test IsDefined() first
+  if (one.IsDefined() && one.IsMap()) member(one, "member.");
+  if (many.IsDefined() && many.IsSequence())
+    for (std::size_t i = 0; i < many.size(); ++i) member(many[i], "members[" + std::to_string(i) + "].");
+  return out;
+}
+
+namespace {
+
 // The saved config a {file: ...} entry names: its path (relative to the naming config's directory)
 // and its content, an estimator config; errors name the entry.
 YAML::Node load_saved(const YAML::Node& file, const std::string& source, const std::string& prefix, std::string& saved) {
@@ -123,6 +166,21 @@ std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& nod
   std::string saved;
   YAML::Node loaded = load_saved(file, source, prefix, saved);
   if (name.IsDefined()) loaded["name"] = name.Scalar();
+  const std::vector<std::string> absent = absent_options(loaded);
+  static std::mutex warned_mutex;  // once per file and process: a bench builds an estimator many times
+  static std::set<std::string> warned;
+  bool first = false;
+  if (!absent.empty()) {
+    const std::lock_guard<std::mutex> lock(warned_mutex);
+    first = warned.insert(saved).second;
+  }
+  if (first) {
+    std::string list;
+    for (const auto& a : absent) list += (list.empty() ? "" : ", ") + a;
+    spdlog::warn("{}: saved without {} option(s) this trifuse has, which take their defaults and may change what it "
+                 "does (saved by an older version?): {}",
+                 saved, absent.size(), list);
+  }
   return create(loaded, rig, saved, "", std::move(fit_memo));
 }
 

@@ -115,7 +115,8 @@ void register_covariance_weighted_fusion(EstimatorRegistry& registry) {
                [](const EstimatorSpec& spec) -> std::unique_ptr<Estimator> {
                  auto o = config::load<CovarianceWeightedFusionOptions>(spec.options, spec.source, spec.path);
                  return std::make_unique<CovarianceWeightedFusion>(spec, std::move(o));
-               });
+               },
+               [] { return config::to_yaml(CovarianceWeightedFusionOptions{}); });
 }
 
 }  // namespace trifuse::fusion

@@ -48,7 +48,8 @@ void register_gated_fusion(EstimatorRegistry& registry) {
                [](const EstimatorSpec& spec) -> std::unique_ptr<Estimator> {
                  auto o = config::load<GatedFusionOptions>(spec.options, spec.source, spec.path);
                  return std::make_unique<GatedFusion>(spec, std::move(o));
-               });
+               },
+               [] { return config::to_yaml(GatedFusionOptions{}); });
 }
 
 }  // namespace trifuse::fusion

@@ -227,7 +227,8 @@ void register_kalman_fusion(EstimatorRegistry& registry) {
                [](const EstimatorSpec& spec) -> std::unique_ptr<Estimator> {
                  auto o = config::load<KalmanFusionOptions>(spec.options, spec.source, spec.path);
                  return std::make_unique<KalmanFusion>(spec, std::move(o));
-               });
+               },
+               [] { return config::to_yaml(KalmanFusionOptions{}); });
 }
 
 }  // namespace trifuse::fusion

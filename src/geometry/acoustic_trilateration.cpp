@@ -379,7 +379,8 @@ void register_acoustic_trilateration(EstimatorRegistry& registry) {
                  if (spec.rig == nullptr) throw ConfigError({spec.source + ": " + spec.path + ": the estimator needs a rig"});
                  auto o = config::load<AcousticTrilaterationOptions>(spec.options, spec.source, spec.path);
                  return std::make_unique<AcousticTrilateration>(spec.name, *spec.rig, std::move(o));
-               });
+               },
+               [] { return config::to_yaml(AcousticTrilaterationOptions{}); });
 }
 
 }  // namespace trifuse::geometry

@@ -190,7 +190,8 @@ void register_stereo_triangulation(EstimatorRegistry& registry) {
                  if (spec.rig == nullptr) throw ConfigError(std::vector<std::string>{"stereo_triangulation needs a sensor rig"});
                  auto options = config::load<StereoTriangulationOptions>(spec.options, spec.source, spec.path);
                  return std::make_unique<StereoTriangulation>(spec.name, std::move(options), *spec.rig);
-               });
+               },
+               [] { return config::to_yaml(StereoTriangulationOptions{}); });
 }
 
 }  // namespace trifuse::geometry

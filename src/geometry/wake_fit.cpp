@@ -233,7 +233,8 @@ void register_wake_fit(EstimatorRegistry& registry) {
                  if (spec.rig == nullptr) throw ConfigError({spec.path + ": wake_fit needs the sensor rig"});
                  auto o = config::load<WakeFitOptions>(spec.options, spec.source, spec.path);
                  return std::make_unique<WakeFitEstimator>(spec.name, std::move(o), *spec.rig);
-               });
+               },
+               [] { return config::to_yaml(WakeFitOptions{}); });
 }
 
 }  // namespace trifuse::geometry

@@ -341,7 +341,8 @@ void register_learned_estimator(EstimatorRegistry& registry) {
                  if (spec.rig == nullptr) throw ConfigError({spec.path + ": learned_net needs the sensor rig"});
                  auto o = config::load<LearnedEstimatorOptions>(spec.options, spec.source, spec.path);
                  return std::make_unique<LearnedEstimator>(spec.name, std::move(o), *spec.rig, spec.source);
-               });
+               },
+               [] { return config::to_yaml(LearnedEstimatorOptions{}); });
 }
 
 }  // namespace trifuse::learned

@@ -221,6 +221,29 @@ TEST(EstimatorRegistry, BuildsASavedEstimatorFromItsFileRelativeToTheConfigThatN
   EXPECT_EQ(renamed->name(), "again");
 }
 
+// A config saved before an option existed lacks it: absent_options lists what the type's
+// registered defaults have and the config does not, key by key through nested mappings and into
+// a strategy's inline members, with the default each takes; a default that is null (an unset
+// optional) is not missing.
+TEST(EstimatorRegistry, AbsentOptionsAreTheDefaultsASavedConfigLacks) {
+  EstimatorRegistry reg = make_registry();
+  const auto none = [](const EstimatorSpec&) -> std::unique_ptr<Estimator> { return nullptr; };
+  reg.add("with_defaults", "test", none,
+          [] { return config::load_string("{a: 1, b: {c: 2, d: [1, 2]}, unset: null, members: []}", "defaults"); });
+  reg.add("strategy", "test", none);  // no defaults: only its members are checked
+  const auto absent = [&](const std::string& yaml) { return reg.absent_options(config::load_string(yaml, "saved.yaml")); };
+  using List = std::vector<std::string>;
+  EXPECT_EQ(absent("{type: with_defaults, b: {c: 3}}"), (List{"a: 1", "b.d: [1, 2]"}));
+  EXPECT_EQ(absent("{type: with_defaults, name: n, a: 5, b: {c: 3, d: []}}"), List{});
+  EXPECT_EQ(absent("{type: with_defaults, a: 5, b: 7}"), List{});  // a wrong shape is the options' own error
+  EXPECT_EQ(absent("{type: range_centroid}"), List{});                // registered without defaults
+  EXPECT_EQ(absent("{type: strategy, member: {type: with_defaults, a: 1, b: {c: 1, d: []}},"
+                   " members: [{type: with_defaults, b: {c: 1, d: []}}, {type: range_centroid}]}"),
+            (List{"members[0].a: 1"}));
+  EXPECT_EQ(absent("{type: unknown_type}"), List{});
+  EXPECT_EQ(absent("[1, 2]"), List{});
+}
+
 TEST(EstimatorRegistry, ASavedEstimatorThatIsMissingBrokenOrGivenOtherKeysIsAConfigErrorNamingIt) {
   const auto reg = make_registry();
   const SensorRig rig = SensorRig::paper_default();

@@ -1,7 +1,7 @@
 // Estimator::fitted_config for every registered type: an estimator fitted on part of the small
 // dataset, saved as trifuse fit saves it and built again through the registry ({file: ...}),
 // answers exactly as the fitted one on every frame, also after the loaded one is fitted again on
-// other frames (it keeps what it was saved with).
+// other frames (it keeps what it was saved with); what it saves lacks none of its options.
 #include <gtest/gtest.h>
 
 #include "eval_fixtures.hpp"
@@ -50,6 +50,13 @@ TEST_P(SavedEstimator, LoadsBackAndAnswersAsTheFittedOneEvenWhenFittedAgain) {
   ASSERT_TRUE(config.IsMap()) << GetParam() << " cannot be saved";
   EXPECT_EQ(config["name"].as<std::string>(), fitted->name());
   testing::write_text(dir.sub("estimator.yaml"), config::dump(config));
+  // What it saves is complete: nothing that loading it would fill in with a default. And the type
+  // registered its defaults (a bare {type} lacks them), so a file saved by an older trifuse,
+  // before an option existed, is reported when loaded.
+  EXPECT_EQ(builtin_registry().absent_options(config), std::vector<std::string>{}) << GetParam();
+  YAML::Node bare;
+  bare["type"] = config["type"];
+  EXPECT_FALSE(builtin_registry().absent_options(bare).empty()) << GetParam();
 
   YAML::Node ref;
   ref["file"] = "estimator.yaml";

@@ -41,12 +41,16 @@ struct EstimatorSpec {
 class EstimatorRegistry {
  public:
   using Factory = std::function<std::unique_ptr<Estimator>(const EstimatorSpec&)>;
+  /// The options a type's default-constructed options struct writes (config::to_yaml of it):
+  /// what a config saved by an older trifuse may lack.
+  using Defaults = std::function<YAML::Node()>;
 
   /// The process-wide registry the CLI uses.
   static EstimatorRegistry& global();
 
   /// Registers `type`; throws ConfigError when the type is already registered.
-  void add(const std::string& type, const std::string& description, Factory factory);
+  /// `defaults`, when given, lets saved configs be checked for options they lack (absent_options).
+  void add(const std::string& type, const std::string& description, Factory factory, Defaults defaults = {});
   bool contains(const std::string& type) const;
   /// Registered type names, sorted.
   std::vector<std::string> types() const;
@@ -62,12 +66,21 @@ class EstimatorRegistry {
   std::unique_ptr<Estimator> create(const YAML::Node& node, const SensorRig& rig, const std::string& source,
                                     const std::string& path = "", std::shared_ptr<FitMemo> fit_memo = nullptr) const;
 
+  /// The options ("dotted.key: default", the default it takes) that the estimator config
+  /// `{type: T, ...}` lacks and T's defaults have, also in the inline members (`member`,
+  /// `members`) of a strategy: a config saved before those options existed. Building it gives
+  /// them today's defaults, which may change what it does; create() warns, once per file and
+  /// process, when a saved file (`{file: ...}`) lacks any. Empty for types registered without
+  /// defaults.
+  std::vector<std::string> absent_options(const YAML::Node& config) const;
+
  private:
   std::unique_ptr<Estimator> create_saved(const YAML::Node& node, const SensorRig& rig, const std::string& source,
                                           const std::string& path, std::shared_ptr<FitMemo> fit_memo) const;
   struct Entry {
     std::string description;
     Factory factory;
+    Defaults defaults;
   };
   std::map<std::string, Entry> entries_;
 };
