@@ -206,6 +206,8 @@ HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal
     Function f(residuals);
     ceres::TinySolver<Function> solver;
     solver.options.max_num_iterations = o.max_iterations;
+    solver.options.function_tolerance = o.function_tolerance;
+    solver.options.initial_trust_region_radius = o.initial_trust_region_radius;
     Eigen::Vector2d xy = fit.xy;
     solver.Solve(f, &xy);
     if (!xy.allFinite()) break;

@@ -141,6 +141,10 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
   p.require(aspect_bins >= 1 && aspect_bins <= 90, "aspect_bins", "must be in [1, 90] (got " + std::to_string(aspect_bins) + ")");
   p.require(max_iterations >= 1 && max_iterations <= 1000, "max_iterations",
             "must be in [1, 1000] (got " + std::to_string(max_iterations) + ")");
+  p.require(std::isfinite(function_tolerance) && function_tolerance > 0, "function_tolerance",
+            "must be > 0 (got " + format_number(function_tolerance) + ")");
+  p.require(std::isfinite(initial_trust_region_radius) && initial_trust_region_radius > 0, "initial_trust_region_radius",
+            "must be > 0 (got " + format_number(initial_trust_region_radius) + ")");
   p.require(std::isfinite(seed_step_deg) && seed_step_deg >= 0.1 && seed_step_deg <= 10, "seed_step_deg",
             "must be in [0.1, 10] deg (got " + format_number(seed_step_deg) + ")");
   p.require(std::isfinite(seed_coarse_step_deg) && seed_coarse_step_deg >= 0 && seed_coarse_step_deg <= 30,

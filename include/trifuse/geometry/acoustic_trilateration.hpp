@@ -131,6 +131,14 @@ struct AcousticTrilaterationOptions {
   double local_offset_prior_weight = 0.2; ///< kernel weight of "no local offset" (shrinks sparse estimates)
   bool direction_from_heading = true;   ///< direction probabilities from the heading posterior
   int max_iterations = 25;              ///< Ceres iterations per solve
+  /// A solve ends when a step changes the cost (0.5 sum of squared normalized residuals) by less
+  /// than this: a thousandth of a sigma^2, below what the heading posterior can tell apart at
+  /// its smallest temperature (TinySolver's own default is 1e-6).
+  double function_tolerance = 1e-3;
+  /// The first Levenberg-Marquardt step's trust region (TinySolver's; its default 1e4 starts
+  /// almost as Gauss-Newton). The cone constraints are zero until crossed, so the full step
+  /// jumps into them and is rejected 4-5 times near the head; 1e2 starts with 1 % damping.
+  double initial_trust_region_radius = 1e2;
   int starts = 2;                       ///< distinct starting positions refined per heading hypothesis
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
@@ -190,6 +198,10 @@ struct AcousticTrilaterationOptions {
     v("local_offset_prior_weight", local_offset_prior_weight, "kernel weight of a zero local offset");
     v("direction_from_heading", direction_from_heading, "direction probabilities from the heading posterior");
     v("max_iterations", max_iterations, "Ceres iterations per solve");
+    v("function_tolerance", function_tolerance,
+      "a solve ends when a step changes the cost by less than this [sigma^2] (TinySolver's default: 1e-6)");
+    v("initial_trust_region_radius", initial_trust_region_radius,
+      "the first Levenberg-Marquardt step's trust region (TinySolver's default: 1e4)");
     v("starts", starts, "distinct starting positions refined per heading hypothesis");
     v("seed_step_deg", seed_step_deg, "bearing step of the starting-position sweep [deg]");
     v("seed_coarse_step_deg", seed_coarse_step_deg,
