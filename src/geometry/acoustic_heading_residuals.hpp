@@ -89,6 +89,40 @@ struct HeadingResiduals {
     return true;
   }
 
+  /// The Jacobian pass: TinySolverAutoDiffFunction calls this with Jets (it is preferred over the
+  /// template above). The same residuals, the range ones in doubles with their gradient in
+  /// closed form (EchoRangeCost::evaluate_with_gradient) and the loss in Jets; a cone
+  /// constraint goes through Jets only beyond its edge (zero, with a zero gradient, elsewhere).
+  /// Equal to the template with Jets to rounding (a test keeps it so).
+  bool operator()(const ceres::Jet<double, 2>* position_xy, ceres::Jet<double, 2>* residual) const {
+    using Jet = ceres::Jet<double, 2>;
+    constexpr std::size_t kShared = 16;
+    const bool share = cone_range.size() == cones.size() && ranges.size() <= kShared;
+    const double xy[2] = {position_xy[0].a, position_xy[1].a};
+    double nearest[kShared][3], own[3];
+    for (std::size_t i = 0; i < ranges.size(); ++i) {
+      double g[2];
+      Jet r(ranges[i].evaluate_with_gradient(xy, axes, g, share ? nearest[i] : own));
+      r.v << g[0] * position_xy[0].v + g[1] * position_xy[1].v;
+      residual[i] = loss.robustify(r);
+    }
+    for (std::size_t k = 0; k < cones.size(); ++k) {
+      Jet* out = residual + ranges.size() + k;
+      const int j = share ? cone_range[k] : -1;
+      const double* q = own;
+      if (j >= 0 && static_cast<std::size_t>(j) < ranges.size()) {
+        q = nearest[j];
+      } else {
+        hull_part_range(cones[k].hull, cones[k].part, cones[k].ranger_world_m, xy[0], xy[1], cones[k].target_z_m, axes, own);
+      }
+      if (cones[k].holds(q))
+        *out = Jet(0.0);
+      else
+        cones[k].evaluate(position_xy, axes, out);
+    }
+    return true;
+  }
+
   /// 0.5 * sum of squared residuals at xy: the robust cost Ceres would report.
   double cost(const Eigen::Vector2d& xy) const {
     std::vector<double> r(static_cast<std::size_t>(NumResiduals()));

@@ -45,6 +45,21 @@ struct EchoRangeCost {
     return true;
   }
 
+  /// The residual at `position_xy` and its gradient there, in closed form: the distance to the
+  /// nearest surface of a convex part moves with the part's position along the unit vector from
+  /// that surface point to the ranger (the envelope theorem: the nearest point's own motion
+  /// does not change the distance to first order). `nearest_world` receives that point.
+  double evaluate_with_gradient(const double* position_xy, const HeadingAxes& axes, double* gradient_xy,
+                                double* nearest_world) const {
+    const double d = hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes,
+                                     nearest_world);
+    // The range falls as the part comes toward the ranger: d(range)/d(x, y) = -(ranger - q)_xy / d.
+    const double k = d > 1e-12 ? 1.0 / (sigma_m * d) : 0.0;  // zero inside the part, as the model is flat there
+    gradient_xy[0] = k * (ranger_world_m.x() - nearest_world[0]);
+    gradient_xy[1] = k * (ranger_world_m.y() - nearest_world[1]);
+    return (corrected_range_m - d) / sigma_m;
+  }
+
   /// The AutoDiff cost function (one residual, one 2-vector parameter block); Ceres owns it.
   static ceres::CostFunction* create(const EchoRangeCost& cost) {
     return new ceres::AutoDiffCostFunction<EchoRangeCost, 1, 2>(new EchoRangeCost(cost));
@@ -94,15 +109,14 @@ struct BeamConeCost {
   bool evaluate_nearest(const T* q, T* residual) const {
     using std::atan2;
     using std::sqrt;
-    const T vx = q[0] - T(ranger_world_m.x()), vy = q[1] - T(ranger_world_m.y()), vz = q[2] - T(ranger_world_m.z());
-    const T dot = vx * axis_world.x() + vy * axis_world.y() + vz * axis_world.z();
     // Most constraints hold: decide on the cosines (no atan2) and take the angle only beyond the edge.
-    const double sx = scalar_of(vx), sy = scalar_of(vy), sz = scalar_of(vz);
-    const double cos_angle = scalar_of(dot) / std::sqrt(sx * sx + sy * sy + sz * sz + 1e-300);
-    if (inside ? cos_angle >= cos_edge_ : cos_angle <= cos_edge_) {
+    const double sq[3] = {scalar_of(q[0]), scalar_of(q[1]), scalar_of(q[2])};
+    if (holds(sq)) {
       residual[0] = T(0);
       return true;
     }
+    const T vx = q[0] - T(ranger_world_m.x()), vy = q[1] - T(ranger_world_m.y()), vz = q[2] - T(ranger_world_m.z());
+    const T dot = vx * axis_world.x() + vy * axis_world.y() + vz * axis_world.z();
     const T cx = vy * axis_world.z() - vz * axis_world.y();
     const T cy = vz * axis_world.x() - vx * axis_world.z();
     const T cz = vx * axis_world.y() - vy * axis_world.x();
@@ -110,6 +124,14 @@ struct BeamConeCost {
     const T excess = inside ? angle - T(edge_rad_) : T(edge_rad_) - angle;
     residual[0] = excess > T(0) ? excess / T(softness_rad) : T(0);
     return true;
+  }
+
+  /// True when the constraint holds (residual zero) for the part's nearest point `q` (world).
+  bool holds(const double* q) const {
+    const double vx = q[0] - ranger_world_m.x(), vy = q[1] - ranger_world_m.y(), vz = q[2] - ranger_world_m.z();
+    const double dot = vx * axis_world.x() + vy * axis_world.y() + vz * axis_world.z();
+    const double cos_angle = dot / std::sqrt(vx * vx + vy * vy + vz * vz + 1e-300);
+    return inside ? cos_angle >= cos_edge_ : cos_angle <= cos_edge_;
   }
 
   static ceres::CostFunction* create(const BeamConeCost& cost) {

@@ -104,6 +104,37 @@ TEST(HeadingResiduals, ConesSharingTheRangesNearestPointGiveTheSameValuesAndJaco
   }
 }
 
+// The Jacobian pass TinySolver uses (the Jet overload: range gradients in closed form, cones in
+// Jets only beyond their edge) against the generic template evaluated with Jets: the same values
+// and derivatives to rounding, for every loss, part and heading, inside and beyond the cones.
+TEST(HeadingResiduals, TheClosedFormJacobianPassEqualsAutoDiff) {
+  using Jet = ceres::Jet<double, 2>;
+  int beyond = 0;
+  for (AcousticLoss loss : {AcousticLoss::kCauchy, AcousticLoss::kHuber, AcousticLoss::kNone})
+    for (double heading : {0.0, 0.6, -0.7}) {
+      HeadingResiduals h = problem({1.02, 1.4}, heading, 0.05, loss);
+      for (std::size_t i = 0; i < h.ranges.size(); ++i) h.cones[i].part = h.ranges[i].part;
+      for (const std::vector<int>& share : {std::vector<int>{}, std::vector<int>{0, 1, 2, -1}}) {
+        h.cone_range = share;
+        for (const Eigen::Vector2d& xy : {Eigen::Vector2d(1.0, 1.38), Eigen::Vector2d(1.4, 1.1), Eigen::Vector2d(0.5, 0.9),
+                                          Eigen::Vector2d(0.93, 0.55)}) {
+          const Jet p[2] = {Jet(xy.x(), 0), Jet(xy.y(), 1)};
+          std::vector<Jet> closed(static_cast<std::size_t>(h.NumResiduals())), autodiff(closed.size());
+          ASSERT_TRUE(h(p, closed.data()));
+          ASSERT_TRUE(h.operator()<Jet>(p, autodiff.data()));
+          for (std::size_t i = 0; i < closed.size(); ++i) {
+            const double scale = std::max(1.0, autodiff[i].v.cwiseAbs().maxCoeff());
+            EXPECT_NEAR(closed[i].a, autodiff[i].a, 1e-12 * std::max(1.0, std::abs(autodiff[i].a))) << i << " at " << xy.transpose();
+            EXPECT_NEAR(closed[i].v[0], autodiff[i].v[0], 1e-9 * scale) << i << " at " << xy.transpose();
+            EXPECT_NEAR(closed[i].v[1], autodiff[i].v[1], 1e-9 * scale) << i << " at " << xy.transpose();
+            beyond += i >= h.ranges.size() && autodiff[i].a > 0 ? 1 : 0;
+          }
+        }
+      }
+    }
+  EXPECT_GT(beyond, 0) << "no cone was tested beyond its edge";
+}
+
 // The same range residual blocks and loss as a ceres::Problem.
 void as_ceres_problem(const HeadingResiduals& h, double* xy, ceres::LossFunction* loss, ceres::Problem& p) {
   for (const EchoRangeCost& c : h.ranges) p.AddResidualBlock(EchoRangeCost::create(c), loss, xy);
