@@ -50,6 +50,7 @@ AcousticEchoModel::AcousticEchoModel(const SensorRig& rig, const AcousticTrilate
   const auto& h = o.heading_hypotheses_deg;
   for (std::size_t i = 0; i < h.size(); ++i) {
     heading_rad_.push_back(h[i] * kDeg);
+    heading_axes_.emplace_back(heading_rad_.back());
     for (std::size_t j = 0; j < i; ++j)
       distinct_headings_ = distinct_headings_ && std::abs(std::remainder(h[i] - h[j], 360.0)) > 2.0;
   }
@@ -108,6 +109,12 @@ int AcousticEchoModel::heading_index(double heading) const {
   for (std::size_t k = 0; k < heading_rad_.size(); ++k)
     if (std::abs(std::remainder(heading - heading_rad_[k], 2 * M_PI)) < 1.0 * kDeg) return static_cast<int>(k);
   return -1;
+}
+
+HeadingAxes AcousticEchoModel::axes(double heading) const {
+  for (std::size_t k = 0; k < heading_rad_.size(); ++k)
+    if (heading == heading_rad_[k]) return heading_axes_[k];
+  return HeadingAxes(heading);
 }
 
 int AcousticEchoModel::nearest_heading_index(double heading) const {

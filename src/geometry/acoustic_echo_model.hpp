@@ -68,6 +68,8 @@ class AcousticEchoModel {
   double global_correction_m(int ranger, HullPart part, double aspect_rad, const AcousticCalibration& cal) const;
   /// Index of the heading hypothesis within 1 deg of `heading_rad`, or -1.
   int heading_index(double heading_rad) const;
+  /// HeadingAxes(heading_rad): the hypotheses' own, computed once, when it is one of their angles.
+  HeadingAxes axes(double heading_rad) const;
   /// The hypothesis nearest `heading_rad` when it is nearer than half the gap to any other (a
   /// turning leader counts for the hypothesis it is passing); -1 otherwise.
   int nearest_heading_index(double heading_rad) const;
@@ -93,6 +95,7 @@ class AcousticEchoModel {
   std::vector<AcousticBeam> beams_;
   double target_z_m_ = 0.0;
   std::vector<double> heading_rad_;  ///< the hypotheses [rad]
+  std::vector<HeadingAxes> heading_axes_;  ///< their axes
   bool distinct_headings_ = true;    ///< no two hypotheses within 2 deg: heading_index() may match exactly
 };
 

@@ -148,7 +148,7 @@ double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal
   double score = 0.0;
   int v = 0;
   if (association) association->assign(classes.size(), std::nullopt);
-  const HeadingAxes axes(heading);
+  const HeadingAxes axes = model.axes(heading);
   // Candidates not yet associated; the pose is discarded once fewer than min_echoes can be.
   int open = static_cast<int>(std::count(classes.begin(), classes.end(), EchoClass::kCandidate)), matched = 0;
   for (std::size_t i = 0; i < classes.size(); ++i) {
@@ -249,10 +249,16 @@ std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const Acou
     mean += (f.association[i]->corrected_range_m - f.association[i]->model_range_m) / n;
     away += (s - model.beams()[i].origin_world_m.head<2>()).normalized();
   }
-  HeadingFit g = f;
-  g.xy = s + mean * away.normalized();
-  g.score = score_pose(model, cal, ranges, classes, g.xy, heading, &g.association, nullptr, 2);
-  if (count_associated(g.association) >= 2 && g.score < f.score) return g;
+  // The stepped pose's association goes to a reused buffer (no allocation per seed); swapped in
+  // when the step wins, the seed's own buffer is reused next.
+  thread_local std::vector<std::optional<EchoAssociation>> stepped;
+  const Eigen::Vector2d t = s + mean * away.normalized();
+  const double score = score_pose(model, cal, ranges, classes, t, heading, &stepped, nullptr, 2);
+  if (count_associated(stepped) >= 2 && score < f.score) {
+    f.xy = t;
+    f.score = score;
+    f.association.swap(stepped);
+  }
   return f;
 }
 

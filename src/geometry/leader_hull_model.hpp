@@ -128,7 +128,7 @@ inline double off_axis_rad(const Eigen::Vector3d& ranger, const Eigen::Vector3d&
 /// direction from its reference point to the ranger; 0 when the ranger looks straight at the tail.
 inline double aspect_rad(const Eigen::Vector3d& ranger, double x, double y, const HeadingAxes& axes) {
   const double dx = ranger.x() - x, dy = ranger.y() - y;
-  const double n = std::hypot(dx, dy);
+  const double n = std::sqrt(dx * dx + dy * dy);  // std::hypot guards overflow, slowly: nothing at pool scale overflows
   if (n < 1e-12) return 0.0;
   const double bx = -axes.fx, by = -axes.fy;  // backward
   return std::acos(std::clamp((dx * bx + dy * by) / n, -1.0, 1.0));
