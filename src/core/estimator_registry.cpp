@@ -166,15 +166,16 @@ std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& nod
   std::string saved;
   YAML::Node loaded = load_saved(file, source, prefix, saved);
   if (name.IsDefined()) loaded["name"] = name.Scalar();
-  const std::vector<std::string> absent = absent_options(loaded);
-  static std::mutex warned_mutex;  // once per file and process: a bench builds an estimator many times
-  static std::set<std::string> warned;
+  // Checked once per file and process: a bench builds an estimator many times.
+  static std::mutex checked_mutex;
+  static std::set<std::string> checked;
   bool first = false;
-  if (!absent.empty()) {
-    const std::lock_guard<std::mutex> lock(warned_mutex);
-    first = warned.insert(saved).second;
+  {
+    const std::lock_guard<std::mutex> lock(checked_mutex);
+    first = checked.insert(saved).second;
   }
-  if (first) {
+  const std::vector<std::string> absent = first ? absent_options(loaded) : std::vector<std::string>{};
+  if (!absent.empty()) {
     std::string list;
     for (const auto& a : absent) list += (list.empty() ? "" : ", ") + a;
     spdlog::warn("{}: saved without {} option(s) this trifuse has, which take their defaults and may change what it "

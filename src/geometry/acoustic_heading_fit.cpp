@@ -22,7 +22,7 @@ HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFi
   const auto& o = model.options();
   HeadingResiduals h;
   h.loss = RobustLoss{o.loss, o.loss_scale_sigma};
-  h.axes = HeadingAxes(fit.heading_rad);
+  h.axes = model.axes(fit.heading_rad);
   for (std::size_t i = 0; i < fit.association.size(); ++i) {
     if (!fit.association[i]) continue;
     EchoRangeCost c;
@@ -265,8 +265,8 @@ std::optional<HeadingFit> scored_seed(const AcousticEchoModel& model, const Acou
 // True when `fit` explains every candidate echo, three or more, at a score below `skip` (> 0):
 // the pose is pinned. Two range circles always meet where they meet: two echoes explained are
 // no evidence that the pose is the right one.
-bool pins_the_pose(const std::vector<EchoClass>& classes, const HeadingFit& fit, double score, double skip) {
-  if (!(skip > 0) || !(score < skip)) return false;
+bool pins_the_pose(const std::vector<EchoClass>& classes, const HeadingFit& fit, double skip) {
+  if (!(skip > 0) || !(fit.score < skip)) return false;
   const auto candidates = std::count(classes.begin(), classes.end(), EchoClass::kCandidate);
   return candidates >= 3 && count_associated(fit.association) == candidates;
 }
@@ -277,7 +277,7 @@ bool pairs_pin_the_pose(const AcousticEchoModel& model, const std::vector<EchoCl
                         const std::vector<std::pair<double, HeadingFit>>& pairs) {
   const double skip = model.options().sweep_skip_score;
   return std::any_of(pairs.begin(), pairs.end(),
-                     [&](const auto& p) { return pins_the_pose(classes, p.second, p.first, skip); });
+                     [&](const auto& p) { return pins_the_pose(classes, p.second, skip); });
 }
 
 // The seeds of one heading, scored: the pairwise points first, and when they do not pin the
@@ -356,7 +356,7 @@ HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibratio
     tried.push_back(start.xy);
     HeadingFit f = refine(model, cal, ranges, classes, start);
     if (f.solved && f.score < best.score) best = std::move(f);
-    if (best.solved && pins_the_pose(classes, best, best.score, skip)) break;
+    if (best.solved && pins_the_pose(classes, best, skip)) break;
   }
   best.refined_starts = static_cast<int>(tried.size());
   if (best.solved && covariance) heading_fit_covariance(model, best);

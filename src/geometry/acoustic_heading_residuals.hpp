@@ -66,13 +66,23 @@ struct HeadingResiduals {
   RobustLoss loss;
   HeadingAxes axes{0.0};  ///< of the heading every term shares
 
+  /// Nearest points are shared only up to this many range residuals (kept on the stack).
+  static constexpr std::size_t kMaxShared = 16;
+  /// True when the range residuals' nearest points are kept for the cones (cone_range is set).
+  bool shares() const { return cone_range.size() == cones.size() && ranges.size() <= kMaxShared; }
+  /// The range residual whose nearest point cone k reuses, or -1.
+  int shared_range(std::size_t k) const {
+    if (!shares()) return -1;
+    const int j = cone_range[k];
+    return j >= 0 && static_cast<std::size_t>(j) < ranges.size() ? j : -1;
+  }
+
   int NumResiduals() const { return static_cast<int>(ranges.size() + cones.size()); }
 
   template <class T>
   bool operator()(const T* position_xy, T* residual) const {
-    constexpr std::size_t kShared = 16;  // more range residuals than this: each cone computes its own point
-    const bool share = cone_range.size() == cones.size() && ranges.size() <= kShared;
-    T nearest[kShared][3];
+    const bool share = shares();
+    T nearest[kMaxShared][3];
     for (std::size_t i = 0; i < ranges.size(); ++i) {
       T r;
       ranges[i].evaluate(position_xy, axes, &r, share ? nearest[i] : nullptr);
@@ -80,8 +90,8 @@ struct HeadingResiduals {
     }
     for (std::size_t k = 0; k < cones.size(); ++k) {
       T* out = residual + ranges.size() + k;
-      const int j = share ? cone_range[k] : -1;
-      if (j >= 0 && static_cast<std::size_t>(j) < ranges.size())
+      const int j = shared_range(k);
+      if (j >= 0)
         cones[k].evaluate_nearest(nearest[j], out);
       else
         cones[k].evaluate(position_xy, axes, out);
@@ -96,10 +106,9 @@ struct HeadingResiduals {
   /// Equal to the template with Jets to rounding (a test keeps it so).
   bool operator()(const ceres::Jet<double, 2>* position_xy, ceres::Jet<double, 2>* residual) const {
     using Jet = ceres::Jet<double, 2>;
-    constexpr std::size_t kShared = 16;
-    const bool share = cone_range.size() == cones.size() && ranges.size() <= kShared;
+    const bool share = shares();
     const double xy[2] = {position_xy[0].a, position_xy[1].a};
-    double nearest[kShared][3], own[3];
+    double nearest[kMaxShared][3], own[3];
     for (std::size_t i = 0; i < ranges.size(); ++i) {
       double g[2];
       Jet r(ranges[i].evaluate_with_gradient(xy, axes, g, share ? nearest[i] : own));
@@ -108,13 +117,12 @@ struct HeadingResiduals {
     }
     for (std::size_t k = 0; k < cones.size(); ++k) {
       Jet* out = residual + ranges.size() + k;
-      const int j = share ? cone_range[k] : -1;
+      const int j = shared_range(k);
       const double* q = own;
-      if (j >= 0 && static_cast<std::size_t>(j) < ranges.size()) {
+      if (j >= 0)
         q = nearest[j];
-      } else {
-        hull_part_range(cones[k].hull, cones[k].part, cones[k].ranger_world_m, xy[0], xy[1], cones[k].target_z_m, axes, own);
-      }
+      else
+        cones[k].nearest(xy, axes, own);
       if (cones[k].holds(q))
         *out = Jet(0.0);
       else

@@ -99,8 +99,13 @@ struct BeamConeCost {
   template <class T>
   bool evaluate(const T* const position_xy, const HeadingAxes& axes, T* residual) const {
     T q[3];
-    hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes, q);
+    nearest(position_xy, axes, q);
     return evaluate_nearest(q, residual);
+  }
+  /// The part's nearest point to the ranger (world frame) for the leader at `position_xy`.
+  template <class T>
+  void nearest(const T* const position_xy, const HeadingAxes& axes, T* q) const {
+    hull_part_range(hull, part, ranger_world_m, position_xy[0], position_xy[1], target_z_m, axes, q);
   }
   /// The residual from the part's nearest point (world frame, as hull_part_range gives it for
   /// this cost's part, ranger, depth and heading): lets a range residual of the same part and
