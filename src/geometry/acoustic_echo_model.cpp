@@ -47,6 +47,9 @@ AcousticEchoModel::AcousticEchoModel(const SensorRig& rig, const AcousticTrilate
     beams_.push_back(b);
   }
   target_z_m_ = T.translation().z() + o.target_depth_offset_m;
+  audible_parts_ = {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard};
+  if (o.hull.model_posts && o.silent_cone_excludes_posts)
+    audible_parts_.insert(audible_parts_.end(), {HullPart::kPostPort, HullPart::kPostStarboard});
   const auto& h = o.heading_hypotheses_deg;
   for (std::size_t i = 0; i < h.size(); ++i) {
     heading_rad_.push_back(h[i] * kDeg);
@@ -218,13 +221,13 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   return best;
 }
 
-bool AcousticEchoModel::body_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading) const {
-  return body_inside_cone(ranger, xy, HeadingAxes(heading));
+bool AcousticEchoModel::audible_part_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading) const {
+  return audible_part_inside_cone(ranger, xy, HeadingAxes(heading));
 }
 
-bool AcousticEchoModel::body_inside_cone(int ranger, const Eigen::Vector2d& xy, const HeadingAxes& axes) const {
+bool AcousticEchoModel::audible_part_inside_cone(int ranger, const Eigen::Vector2d& xy, const HeadingAxes& axes) const {
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
-  for (HullPart part : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
+  for (HullPart part : audible_parts_) {
     double q[3];
     const double r = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     if (r < b.min_range_m || r > b.max_range_m) continue;

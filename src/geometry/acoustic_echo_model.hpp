@@ -81,10 +81,13 @@ class AcousticEchoModel {
   /// The same with the heading's axes computed already (they must be those of `heading_rad`).
   std::optional<EchoAssociation> associate(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
                                            const HeadingAxes& axes, const AcousticCalibration& cal, double gate_m) const;
-  /// True when some part of the leader's body is inside ranger i's cone by more than the margin
-  /// and within its range limits: such a beam must have heard the leader.
-  bool body_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading_rad) const;
-  bool body_inside_cone(int ranger, const Eigen::Vector2d& xy, const HeadingAxes& axes) const;
+  /// The parts a beam that heard only the background must not have inside its cone: the body
+  /// (hull, thrusters) and, with hull.model_posts and silent_cone_excludes_posts, the frame posts.
+  const std::vector<HullPart>& audible_parts() const { return audible_parts_; }
+  /// True when one of audible_parts() is inside ranger i's cone by more than the margin and
+  /// within its range limits: such a beam must have heard the leader.
+  bool audible_part_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading_rad) const;
+  bool audible_part_inside_cone(int ranger, const Eigen::Vector2d& xy, const HeadingAxes& axes) const;
   /// Angle [rad] from ranger i's axis to the nearest point of `part`.
   double part_off_axis_rad(int ranger, HullPart part, const Eigen::Vector2d& xy, double heading_rad) const;
   /// Range to the nearest point of `part` from ranger i (no correction).
@@ -97,6 +100,7 @@ class AcousticEchoModel {
   std::vector<double> heading_rad_;  ///< the hypotheses [rad]
   std::vector<HeadingAxes> heading_axes_;  ///< their axes
   bool distinct_headings_ = true;    ///< no two hypotheses within 2 deg: heading_index() may match exactly
+  std::vector<HullPart> audible_parts_;
 };
 
 /// An AcousticCalibration with the options' defaults for `rangers` rangers.

@@ -55,7 +55,7 @@ HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFi
     } else if ((*classes)[i] == EchoClass::kBackground) {
       c.set_edge(b.half_angle_rad - margin);
       c.inside = false;
-      for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard}) {
+      for (HullPart p : model.audible_parts()) {
         c.part = p;
         h.cones.push_back(c);
         h.cone_range.push_back(-1);
@@ -165,7 +165,7 @@ double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal
         score += o.outlier_cost;
         if (matched + open < min_echoes) return std::numeric_limits<double>::infinity();
       }
-    } else if (classes[i] == EchoClass::kBackground && model.body_inside_cone(ri, xy, axes)) {
+    } else if (classes[i] == EchoClass::kBackground && model.audible_part_inside_cone(ri, xy, axes)) {
       score += o.outlier_cost;
       ++v;
     }

@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "geometry/acoustic_echo_model.hpp"
 #include "geometry/acoustic_heading_fit.hpp"
+#include "geometry/acoustic_heading_residuals.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/geometry/acoustic_trilateration.hpp"
 #include "trifuse/geometry/geometry_estimators.hpp"
@@ -47,8 +49,16 @@ struct Scene {
   }
 };
 
-AcousticTrilaterationOptions straight_only() {
+// The estimator's options for the test's leader: a disc without the frame's posts, so a beam's
+// silence says nothing about where posts would be (silent_cone_excludes_posts off).
+AcousticTrilaterationOptions disc_options() {
   AcousticTrilaterationOptions o;
+  o.silent_cone_excludes_posts = false;
+  return o;
+}
+
+AcousticTrilaterationOptions straight_only() {
+  AcousticTrilaterationOptions o = disc_options();
   o.heading_hypotheses_deg = {0.0};
   return o;
 }
@@ -74,7 +84,7 @@ TEST(AcousticTrilateration, RecoversALeaderHeardByThreeBeams) {
 
 TEST(AcousticTrilateration, WithEveryHeadingHypothesisTheEstimateStaysNearAndHonest) {
   Scene scene;
-  AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  AcousticTrilateration est("acoustic", scene.rig, disc_options());
   const Eigen::Vector2d truth(0.95, 2.0);
   const Estimate e = est.estimate(scene.observe(truth));
   ASSERT_TRUE(e.valid) << e.invalid_reason;
@@ -87,11 +97,11 @@ TEST(AcousticTrilateration, WithEveryHeadingHypothesisTheEstimateStaysNearAndHon
 
 TEST(AcousticTrilateration, PruningTheHeadingsFarBehindKeepsTheEstimateAndDecidesTheirDirection) {
   Scene scene;
-  AcousticTrilaterationOptions every = AcousticTrilaterationOptions{};
+  AcousticTrilaterationOptions every = disc_options();
   every.heading_prune_cost = std::numeric_limits<double>::infinity();
-  AcousticTrilaterationOptions only_best = AcousticTrilaterationOptions{};
+  AcousticTrilaterationOptions only_best = disc_options();
   only_best.heading_prune_cost = 0.0;
-  AcousticTrilateration pruned("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  AcousticTrilateration pruned("acoustic", scene.rig, disc_options());
   AcousticTrilateration all("acoustic", scene.rig, every);
   AcousticTrilateration best("acoustic", scene.rig, only_best);
   int decided = 0;
@@ -114,12 +124,12 @@ TEST(AcousticTrilateration, PruningTheHeadingsFarBehindKeepsTheEstimateAndDecide
 
 TEST(AcousticTrilateration, WherePairwiseSeedsExplainEveryEchoTheSweepIsSkippedAndTheEstimateStaysAsNearAndHonest) {
   Scene scene;
-  AcousticTrilaterationOptions always = AcousticTrilaterationOptions{};
+  AcousticTrilaterationOptions always = disc_options();
   always.sweep_skip_score = 0.0;
-  const AcousticEchoModel skipping(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel skipping(scene.rig, disc_options(), EnvironmentMap::from_pool({}));
   const AcousticEchoModel sweeping(scene.rig, always, EnvironmentMap::from_pool({}));
-  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, scene.rig.rangers.size());
-  AcousticTrilateration fast("acoustic", scene.rig, AcousticTrilaterationOptions{}), full("acoustic", scene.rig, always);
+  const AcousticCalibration cal = default_calibration(disc_options(), scene.rig.rangers.size());
+  AcousticTrilateration fast("acoustic", scene.rig, disc_options()), full("acoustic", scene.rig, always);
   int skipped = 0;
   for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(1.1, 2.9),
                                        Eigen::Vector2d(0.9, 1.5), Eigen::Vector2d(1.0, 0.8)}) {
@@ -153,14 +163,14 @@ TEST(AcousticTrilateration, WherePairwiseSeedsExplainEveryEchoTheSweepIsSkippedA
 // exactly the one-start result, and otherwise exactly the every-start result.
 TEST(AcousticTrilateration, AStartThatPinsThePoseEndsTheHeadingsRefinement) {
   Scene scene;
-  AcousticTrilaterationOptions every, one;
+  AcousticTrilaterationOptions every = disc_options(), one = disc_options();
   every.start_skip_score = 0.0;
   one.starts = 1;
-  const AcousticEchoModel skipping(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel skipping(scene.rig, disc_options(), EnvironmentMap::from_pool({}));
   const AcousticEchoModel all_starts(scene.rig, every, EnvironmentMap::from_pool({}));
   const AcousticEchoModel one_start(scene.rig, one, EnvironmentMap::from_pool({}));
-  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, scene.rig.rangers.size());
-  const double skip = AcousticTrilaterationOptions{}.start_skip_score;
+  const AcousticCalibration cal = default_calibration(disc_options(), scene.rig.rangers.size());
+  const double skip = disc_options().start_skip_score;
   int pinned = 0, open = 0, saved = 0;
   for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(1.1, 2.9),
                                        Eigen::Vector2d(0.9, 1.5), Eigen::Vector2d(1.0, 0.8)}) {
@@ -207,6 +217,60 @@ TEST(AcousticEchoModel, TheHeadingIndexIsTheFirstHypothesisWithinOneDegree) {
   EXPECT_EQ(tight.heading_index(1.2 * deg), 1);
 }
 
+// A pose with a frame post well inside beam 0's cone and no part of the body in it: a beam that
+// heard only the background rules it out when posts must echo (the default), not otherwise.
+TEST(AcousticEchoModel, ASilentBeamRulesOutAPoseWithAPostInsideItsCone) {
+  const SensorRig rig = SensorRig::paper_default();
+  AcousticTrilaterationOptions off;
+  off.silent_cone_excludes_posts = false;
+  const AcousticEchoModel on_model(rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel off_model(rig, off, EnvironmentMap::from_pool({}));
+  ASSERT_EQ(on_model.audible_parts().size(), 5u);
+  ASSERT_EQ(off_model.audible_parts().size(), 3u);
+  const double inner = on_model.beams()[0].half_angle_rad - 3.0 * M_PI / 180.0;  // beyond the margin
+  std::optional<Eigen::Vector2d> found;
+  for (double x = 0.3; x <= 1.7 && !found; x += 0.01)
+    for (double y = 0.5; y <= 2.0 && !found; y += 0.01) {
+      const Eigen::Vector2d xy(x, y);
+      bool body = false;
+      for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard})
+        body = body || on_model.part_off_axis_rad(0, p, xy, 0.0) < on_model.beams()[0].half_angle_rad + 0.1;
+      if (!body && on_model.part_off_axis_rad(0, HullPart::kPostPort, xy, 0.0) < inner) found = xy;
+    }
+  ASSERT_TRUE(found.has_value());
+  EXPECT_TRUE(on_model.audible_part_inside_cone(0, *found, 0.0));
+  EXPECT_FALSE(off_model.audible_part_inside_cone(0, *found, 0.0));
+
+  // Beam 0 heard the wall, the other three something the pose may explain.
+  const Eigen::VectorXd ranges = Eigen::Vector4d(3.5, 1.0, 1.0, 1.0);
+  const std::vector<EchoClass> classes = {EchoClass::kBackground, EchoClass::kCandidate, EchoClass::kCandidate,
+                                          EchoClass::kCandidate};
+  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, 4);
+  int v_on = -1, v_off = -1;
+  const double s_on = score_pose(on_model, cal, ranges, classes, *found, 0.0, nullptr, &v_on);
+  const double s_off = score_pose(off_model, cal, ranges, classes, *found, 0.0, nullptr, &v_off);
+  EXPECT_EQ(v_on, 1);
+  EXPECT_EQ(v_off, 0);
+  EXPECT_DOUBLE_EQ(s_on - s_off, AcousticTrilaterationOptions{}.outlier_cost);
+
+  // The solver sees it too: the silent beam's post constraints, one of them violated there.
+  HeadingFit fit;
+  fit.xy = *found;
+  fit.association.assign(4, std::nullopt);
+  const HeadingResiduals r_on = heading_fit_residuals(on_model, fit, &classes);
+  const HeadingResiduals r_off = heading_fit_residuals(off_model, fit, &classes);
+  ASSERT_EQ(r_on.cones.size(), 5u);
+  ASSERT_EQ(r_off.cones.size(), 3u);
+  double post = 0.0, body = 0.0;
+  for (const BeamConeCost& c : r_on.cones) {
+    double res = 0.0;
+    c(found->data(), &res);
+    (is_body_part(c.part) ? body : post) += res;
+  }
+  EXPECT_EQ(body, 0.0);
+  EXPECT_GT(post, 1.0);
+}
+
 TEST(AcousticTrilateration, ALatestPingThePreviousOnesOutvoteIsNotUsed) {
   Scene scene;
   const Eigen::Vector2d truth(1.05, 1.0);
@@ -238,7 +302,7 @@ TEST(AcousticTrilateration, ALatestPingThePreviousOnesOutvoteIsNotUsed) {
 
 TEST(AcousticTrilateration, EchoesMatchingTheBackgroundAreGated) {
   Scene scene;
-  const AcousticEchoModel model(scene.rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel model(scene.rig, disc_options(), EnvironmentMap::from_pool({}));
   RangeReadings r;
   r.range_m = Eigen::Vector4d(3.5, 1.5, 0.05, kNaN);
   r.age_s = Eigen::Vector4d::Zero();
@@ -264,7 +328,7 @@ TEST(AcousticTrilateration, EchoesMatchingTheBackgroundAreGated) {
 
 TEST(AcousticTrilateration, ZeroOrOneBeamOnTheLeaderIsInvalid) {
   Scene scene;
-  AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  AcousticTrilateration est("acoustic", scene.rig, disc_options());
   Observation obs = scene.observe({1.0, 1.5});
   obs.ranges->range_m = Eigen::Vector4d(3.5, 3.5, 3.5, 3.5);
   Estimate e = est.estimate(obs);
@@ -278,7 +342,7 @@ TEST(AcousticTrilateration, ZeroOrOneBeamOnTheLeaderIsInvalid) {
 
 TEST(AcousticTrilateration, BrokenReadingsGiveAnInvalidEstimateWithAReason) {
   Scene scene;
-  AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+  AcousticTrilateration est("acoustic", scene.rig, disc_options());
   const auto with = [&](Eigen::VectorXd ranges, Eigen::VectorXd ages) {
     Observation obs;
     obs.ranges = RangeReadings{std::move(ranges), std::move(ages)};
@@ -359,7 +423,7 @@ class SceneSource : public LabelledSource {
 
 TEST(AcousticTrilateration, FitCalibratesTheHeadingTemperaturePerRangeBand) {
   Scene scene;
-  AcousticTrilaterationOptions o;
+  AcousticTrilaterationOptions o = disc_options();
   o.heading_temperature = 2.0;
   AcousticTrilateration est("acoustic", scene.rig, o);
   const std::size_t bands = o.covariance_range_edges_m.size() + 1;
@@ -397,7 +461,7 @@ TEST(AcousticTrilateration, ATurningLeaderDecidesTheTemperatureForTheHeadingItIs
   // deg) belongs to neither and decides nothing.
   Scene scene;
   const auto decisions = [&](double heading_deg) {
-    AcousticTrilateration est("acoustic", scene.rig, AcousticTrilaterationOptions{});
+    AcousticTrilateration est("acoustic", scene.rig, disc_options());
     est.fit(SceneSource(scene, heading_deg * M_PI / 180.0));
     std::size_t n = 0;
     for (std::size_t d : est.calibration().heading_decisions) n += d;
@@ -411,7 +475,7 @@ TEST(AcousticTrilateration, ATurningLeaderDecidesTheTemperatureForTheHeadingItIs
 
 TEST(AcousticTrilateration, AHotterHeadingPosteriorIsSofter) {
   Scene scene;
-  AcousticTrilaterationOptions cold, hot;
+  AcousticTrilaterationOptions cold = disc_options(), hot = disc_options();
   cold.heading_temperature = 0.5;
   hot.heading_temperature = 8.0;
   cold.heading_prune_cost = hot.heading_prune_cost = std::numeric_limits<double>::infinity();

@@ -115,6 +115,9 @@ struct AcousticTrilaterationOptions {
   double association_gate_sigma = 4.0;  ///< ... plus this many sigma of its range
   double outlier_cost = 10.0;           ///< negative log-likelihood charged for an echo left unexplained
   double cone_margin_deg = 1.5;         ///< tolerance of the cone tests (soft cone edge)
+  /// A frame post inside a beam's cone (by more than the margin) must have been heard, as the
+  /// hull and thrusters must: a beam that heard only the background rules out such poses too.
+  bool silent_cone_excludes_posts = true;
   double max_age_s = 0.5;               ///< older readings are ignored
   bool ping_consensus = true;           ///< a reading most of a ranger's fresh pings agree on replaces its latest
   double ping_agreement_m = 0.05;       ///< pings within this of each other agree
@@ -181,6 +184,8 @@ struct AcousticTrilaterationOptions {
     v("association_gate_sigma", association_gate_sigma, "added to the gate: this many sigma of the range");
     v("outlier_cost", outlier_cost, "cost (negative log-likelihood) of declaring an echo an outlier");
     v("cone_margin_deg", cone_margin_deg, "tolerance of the beam-cone tests [deg]");
+    v("silent_cone_excludes_posts", silent_cone_excludes_posts,
+      "a beam that heard only the background rules out poses with a frame post inside its cone (with hull.model_posts)");
     v("max_age_s", max_age_s, "readings older than this are ignored [s]");
     v("ping_consensus", ping_consensus,
       "each ranger reads what most of its fresh pings (latest and previous) agree on, else its latest");
