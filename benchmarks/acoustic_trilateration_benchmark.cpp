@@ -1,6 +1,9 @@
 // Latency of acoustic_trilateration's estimate() (goal <= 50 us):
 // - on synthetic pings: a leader heard by three beams (the end wall by the fourth), near and far,
-//   with the default heading hypotheses and with one (the default, unfitted calibration);
+//   with the default heading hypotheses and with one (the default, unfitted calibration). The
+//   synthetic leader is a flat tail without the frame's posts, so the estimator is told that a
+//   silent beam says nothing about posts (silent_cone_excludes_posts off, flat_tail()); with
+//   the default it would rule out the true pose wherever a post it expects sits in a silent cone;
 // - BM_EstimateFittedFrames: the estimator fitted on every other frame of a simulated dataset
 //   (its local echo offsets, temperatures and scales in use), timed over the other frames in turn,
 //   as a vehicle runs it. The dataset is a small simulation (3 x 2 locations, L/S/R, 8 frames a
@@ -61,17 +64,24 @@ void run(benchmark::State& state, AcousticTrilaterationOptions options, double x
   state.counters["valid"] = benchmark::Counter(valid, benchmark::Counter::kAvgIterations);
 }
 
-void BM_EstimateNear(benchmark::State& s) { run(s, {}, 1.05, 1.0); }
-void BM_EstimateFar(benchmark::State& s) { run(s, {}, 1.1, 2.9); }
-void BM_EstimateFarOneHeading(benchmark::State& s) {
+// The options for the synthetic leader: no frame posts that could echo.
+AcousticTrilaterationOptions flat_tail() {
   AcousticTrilaterationOptions o;
+  o.silent_cone_excludes_posts = false;
+  return o;
+}
+
+void BM_EstimateNear(benchmark::State& s) { run(s, flat_tail(), 1.05, 1.0); }
+void BM_EstimateFar(benchmark::State& s) { run(s, flat_tail(), 1.1, 2.9); }
+void BM_EstimateFarOneHeading(benchmark::State& s) {
+  AcousticTrilaterationOptions o = flat_tail();
   o.heading_hypotheses_deg = {0.0};
   run(s, o, 1.1, 2.9);
 }
 
 // Cheaper sweeps far away: (starts per heading, seed step in degrees).
 void BM_EstimateFarCheap(benchmark::State& s) {
-  AcousticTrilaterationOptions o;
+  AcousticTrilaterationOptions o = flat_tail();
   o.starts = static_cast<int>(s.range(0));
   o.seed_step_deg = static_cast<double>(s.range(1));
   run(s, o, 1.1, 2.9);
