@@ -100,7 +100,7 @@ class AcousticEchoModel {
   std::vector<double> heading_rad_;  ///< the hypotheses [rad]
   std::vector<HeadingAxes> heading_axes_;  ///< their axes
   bool distinct_headings_ = true;    ///< no two hypotheses within 2 deg: heading_index() may match exactly
-  std::vector<HullPart> audible_parts_;
+  std::vector<HullPart> audible_parts_;  ///< audible_parts(): fixed by the options at construction
 };
 
 /// An AcousticCalibration with the options' defaults for `rangers` rangers.

@@ -170,7 +170,7 @@ TEST(AcousticTrilateration, AStartThatPinsThePoseEndsTheHeadingsRefinement) {
   const AcousticEchoModel all_starts(scene.rig, every, EnvironmentMap::from_pool({}));
   const AcousticEchoModel one_start(scene.rig, one, EnvironmentMap::from_pool({}));
   const AcousticCalibration cal = default_calibration(disc_options(), scene.rig.rangers.size());
-  const double skip = disc_options().start_skip_score;
+  const double skip = AcousticTrilaterationOptions{}.start_skip_score;
   int pinned = 0, open = 0, saved = 0;
   for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0.95, 2.0), Eigen::Vector2d(1.05, 1.0), Eigen::Vector2d(1.1, 2.9),
                                        Eigen::Vector2d(0.9, 1.5), Eigen::Vector2d(1.0, 0.8)}) {
