@@ -1,11 +1,13 @@
 #include "trifuse/core/estimator_registry.hpp"
 
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <set>
 
 #include <spdlog/spdlog.h>
 
+#include "trifuse/core/build_info.hpp"
 #include "trifuse/core/config.hpp"
 #include "trifuse/core/error.hpp"
 
@@ -66,7 +68,8 @@ std::unique_ptr<Estimator> EstimatorRegistry::create(const YAML::Node& node, con
       throw ConfigError({config::location(source, kv.first) + ": " + (path.empty() ? "" : path + ": ") +
                          "a key must be a plain name, got " + config::detail::describe_node(kv.first)});
     const std::string key = kv.first.Scalar();
-    if (key != "type" && key != "name") spec.options[key] = kv.second;
+    // The key node itself, not a new one: it keeps its line for the options' error messages.
+    if (key != "type" && key != "name") spec.options.force_insert(kv.first, kv.second);
   }
   spec.source = source;
   spec.path = path;
@@ -137,6 +140,28 @@ YAML::Node load_saved(const YAML::Node& file, const std::string& source, const s
   return loaded;
 }
 
+// The trifuse that wrote a saved file, from trifuse fit's header comment ("# by trifuse 0.1.0
+// (rev). ..."): "trifuse 0.1.0 (rev)"; "" when its first comment lines do not say.
+std::string saved_by(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (int n = 0; n < 8 && std::getline(in, line) && line.rfind('#', 0) == 0; ++n) {
+    const auto at = line.find("by trifuse ");
+    const auto end = at == std::string::npos ? at : line.find(')', at);
+    if (end != std::string::npos) return line.substr(at + 3, end + 1 - (at + 3));
+  }
+  return "";
+}
+
+std::string this_trifuse() { return std::string("trifuse ") + build_info::kVersion + " (" + build_info::kGitRevision + ")"; }
+
+// ", saved by trifuse X (rev) and read by trifuse Y (rev)" when the file says who wrote it and
+// that is not this build; "" otherwise.
+std::string provenance(const std::string& path) {
+  const std::string by = saved_by(path), self = this_trifuse();
+  return by.empty() || by == self ? "" : " (saved by " + by + ", read by " + self + ")";
+}
+
 }  // namespace
 
 std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& node, const SensorRig& rig,
@@ -178,11 +203,21 @@ std::unique_ptr<Estimator> EstimatorRegistry::create_saved(const YAML::Node& nod
   if (!absent.empty()) {
     std::string list;
     for (const auto& a : absent) list += (list.empty() ? "" : ", ") + a;
+    const std::string by = provenance(saved);
     spdlog::warn("{}: saved without {} option(s) this trifuse has, which take their defaults and may change what it "
-                 "does (saved by an older version?): {}",
-                 saved, absent.size(), list);
+                 "does{}: {}",
+                 saved, absent.size(), by.empty() ? " (saved by an older version?)" : by, list);
   }
-  return create(loaded, rig, saved, "", std::move(fit_memo));
+  try {
+    return create(loaded, rig, saved, "", std::move(fit_memo));
+  } catch (const ConfigError& e) {
+    // A file another trifuse wrote may name options this one does not have: say who wrote it.
+    const std::string by = provenance(saved);
+    if (by.empty()) throw;
+    std::vector<std::string> problems = e.problems();
+    problems.push_back(saved + ": cannot be loaded as saved" + by);
+    throw ConfigError(problems);
+  }
 }
 
 YAML::Node estimator_config(const std::string& type, const std::string& name, const YAML::Node& options) {

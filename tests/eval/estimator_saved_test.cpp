@@ -99,6 +99,33 @@ TEST(SavedEstimator, ASavedPipelineNamingItselfIsAConfigError) {
   }
 }
 
+// A saved file that this trifuse cannot read (here: an option it does not have) is reported with
+// the problem's file, line and key, and with who wrote it when its header says another trifuse did.
+TEST(SavedEstimator, ALoadErrorSaysWhichTrifuseWroteTheFile) {
+  const testing::TempDir dir;
+  const std::string body = "type: acoustic_trilateration\nname: acoustic\noption_from_the_future: 1\n";
+  testing::write_text(dir.sub("other.yaml"),
+                      "# acoustic, fitted by trifuse fit on the paper of quick\n# by trifuse 9.9.9 (0000000). Load it "
+                      "with {file: <this file>}\n" + body);
+  testing::write_text(dir.sub("bare.yaml"), body);
+  const auto message = [&](const std::string& file) {
+    YAML::Node ref;
+    ref["file"] = file;
+    try {
+      builtin_registry().create(ref, SensorRig::paper_default(), dir.sub("experiment.yaml"), "estimators[0]");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string other = message("other.yaml"), bare = message("bare.yaml");
+  EXPECT_NE(other.find("other.yaml:5"), std::string::npos) << other;
+  EXPECT_NE(other.find("option_from_the_future"), std::string::npos) << other;
+  EXPECT_NE(other.find("saved by trifuse 9.9.9 (0000000), read by trifuse "), std::string::npos) << other;
+  EXPECT_NE(bare.find("option_from_the_future"), std::string::npos) << bare;
+  EXPECT_EQ(bare.find("saved by"), std::string::npos) << bare;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllRegistered, SavedEstimator, ::testing::ValuesIn(testing::registered_types()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SavedEstimator);

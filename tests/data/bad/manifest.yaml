@@ -194,6 +194,9 @@
 - input: configs/bench_estimator_bad_option.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
   expect: ["bench_estimator_bad_option.yaml:9:16:", "estimators[0].max_age_s", "got 'soon'"]
+- input: configs/bench_estimator_unknown_option.yaml
+  args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  expect: ["bench_estimator_unknown_option.yaml:9:5:", "estimators[0].max_age_sec: unknown key", "did you mean 'max_age_s'?"]
 - input: configs/bench_members_same_name.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
   expect: ["bench_members_same_name.yaml:11:9:", "estimators[0].members[1]", "member name 'acoustic_trilateration' is used by members[0] too"]
