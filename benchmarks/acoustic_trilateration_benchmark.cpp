@@ -67,7 +67,7 @@ void run(benchmark::State& state, AcousticTrilaterationOptions options, double x
 // The options for the synthetic leader: no frame posts that could echo.
 AcousticTrilaterationOptions flat_tail() {
   AcousticTrilaterationOptions o;
-  o.silent_cone_excludes_posts = false;
+  o.hull.model_posts = false;
   return o;
 }
 

@@ -203,11 +203,26 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   std::optional<EchoAssociation> best;
   double best_err = gate;
   double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind
-  for (int k = 0; k < part_count(options_.hull); ++k) {
+  // Each part's range, and whether it is inside the cone (with the margin: it may ring the beam).
+  const int parts = part_count(options_.hull);
+  double model_m[kHullPartCount];
+  bool inside[kHullPartCount];
+  double nearest_m = std::numeric_limits<double>::infinity();  // the nearest audible part surely in the cone
+  for (int k = 0; k < parts; ++k) {
     const auto part = static_cast<HullPart>(k);
     double q[3];
-    const double model = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
-    if (!cos_off_axis_exceeds(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2]), b.cos_outer_edge)) continue;
+    model_m[k] = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
+    const Eigen::Vector3d nearest(q[0], q[1], q[2]);
+    inside[k] = cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_outer_edge);
+    if (options_.first_echo_nearest && inside[k] && model_m[k] < nearest_m && is_audible(part) &&
+        cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_inner_edge))
+      nearest_m = model_m[k];
+  }
+  for (int k = 0; k < parts; ++k) {
+    const auto part = static_cast<HullPart>(k);
+    const double model = model_m[k];
+    // The first echo comes off the nearest surface: not off a part behind one surely in the cone.
+    if (!inside[k] || model > nearest_m + gate) continue;
     double& c = corr[is_body_part(part) ? 0 : 1];
     if (std::isnan(aspect)) aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), axes);
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);

@@ -4,6 +4,8 @@
 // noise. Shared by estimate() and fit().
 #pragma once
 
+#include <algorithm>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,6 +86,7 @@ class AcousticEchoModel {
   /// The parts a beam that heard only the background must not have inside its cone: the body
   /// (hull, thrusters) and, with hull.model_posts and silent_cone_excludes_posts, the frame posts.
   const std::vector<HullPart>& audible_parts() const { return audible_parts_; }
+  bool is_audible(HullPart p) const { return std::find(audible_parts_.begin(), audible_parts_.end(), p) != audible_parts_.end(); }
   /// True when one of audible_parts() is inside ranger i's cone by more than the margin and
   /// within its range limits: such a beam must have heard the leader.
   bool audible_part_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading_rad) const;

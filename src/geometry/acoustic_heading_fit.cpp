@@ -80,12 +80,36 @@ int count_associated(const std::vector<std::optional<EchoAssociation>>& a) {
   return n;
 }
 
+// The forward intersection of the horizontal circles of radius ri about ci and rj about cj (the
+// side the two beams look to), if they meet.
+std::optional<Eigen::Vector2d> forward_intersection(const AcousticBeam& bi, const AcousticBeam& bj, double ri,
+                                                    double rj) {
+  const Eigen::Vector2d ci = bi.origin_world_m.head<2>(), cj = bj.origin_world_m.head<2>();
+  const double d = (cj - ci).norm();
+  if (d < 1e-6) return std::nullopt;
+  const double a = (ri * ri - rj * rj + d * d) / (2 * d);
+  const double h2 = ri * ri - a * a;
+  if (h2 <= 0) return std::nullopt;
+  const Eigen::Vector2d e = (cj - ci) / d, n(-e.y(), e.x());
+  const Eigen::Vector2d m = ci + a * e;
+  const double h = std::sqrt(h2);
+  const Eigen::Vector2d fwd = (bi.axis_world + bj.axis_world).head<2>();
+  return n.dot(fwd) >= 0 ? Eigen::Vector2d(m + h * n) : Eigen::Vector2d(m - h * n);
+}
+
 }  // namespace
+
+Eigen::Vector2d SeedPositions::behind_post(const LeaderHullOptions& hull, HullPart post, const Eigen::Vector2d& axis_xy,
+                                           const HeadingAxes& axes) {
+  // The post's axis is at (post_along_m, -+post_lateral_m) in the leader frame (hull_part_range).
+  const double b0 = (post == HullPart::kPostPort ? -1.0 : 1.0) * hull.post_lateral_m;
+  return axis_xy - hull.post_along_m * Eigen::Vector2d(axes.fx, axes.fy) - b0 * Eigen::Vector2d(axes.lx, axes.ly);
+}
 
 // Starting points: a sweep over bearing at the median horizontal range (from the middle of the
 // hearing rangers, across the union of their cones: the range is well determined, the bearing is
 // not), and the forward intersection of every pair of range circles (horizontal ranges, a typical
-// echo offset added).
+// echo offset added), and with post_seeds the same for a frame post's axis.
 SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::VectorXd& ranges,
                              const std::vector<EchoClass>& classes) {
   SeedPositions out;
@@ -114,23 +138,20 @@ SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::Vector
   }
   std::sort(r_sorted.begin(), r_sorted.end());
   out.radius_m = r_sorted[r_sorted.size() / 2];
+  const auto& o = model.options();
+  const bool posts = o.hull.model_posts && o.post_seeds;
+  const double post_radius = 0.5 * o.hull.post_diameter_m;
   for (std::size_t p = 0; p < cand.size(); ++p)
     for (std::size_t q = p + 1; q < cand.size(); ++q) {
       const auto& bi = model.beams()[cand[p]];
       const auto& bj = model.beams()[cand[q]];
-      const Eigen::Vector2d ci = bi.origin_world_m.head<2>(), cj = bj.origin_world_m.head<2>();
-      const double d = (cj - ci).norm();
-      if (d < 1e-6) continue;
-      const double ri = rh[cand[p]], rj = rh[cand[q]];
-      const double a = (ri * ri - rj * rj + d * d) / (2 * d);
-      const double h2 = ri * ri - a * a;
-      if (h2 <= 0) continue;
-      const Eigen::Vector2d e = (cj - ci) / d, n(-e.y(), e.x());
-      const Eigen::Vector2d m = ci + a * e;
-      const double h = std::sqrt(h2);
-      // Keep the intersection on the side the beams look to.
-      const Eigen::Vector2d fwd = (bi.axis_world + bj.axis_world).head<2>();
-      out.points.push_back(n.dot(fwd) >= 0 ? Eigen::Vector2d(m + h * n) : Eigen::Vector2d(m - h * n));
+      if (auto x = forward_intersection(bi, bj, rh[cand[p]], rh[cand[q]])) out.points.push_back(*x);
+      if (!posts) continue;
+      // A post spans the water column: its nearest point is at the ranger's depth, the range horizontal.
+      const auto ri = ranges[static_cast<Eigen::Index>(cand[p])] + post_radius;
+      const auto rj = ranges[static_cast<Eigen::Index>(cand[q])] + post_radius;
+      if (auto x = forward_intersection(bi, bj, ri, rj))
+        for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) out.post_points.emplace_back(post, *x);
     }
   return out;
 }
@@ -293,6 +314,11 @@ std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel&
   std::vector<std::pair<double, HeadingFit>> pairs, ranked;
   for (const auto& p : seeds.points)
     if (auto f = scored_seed(model, cal, ranges, classes, heading, p)) pairs.emplace_back(f->score, std::move(*f));
+  const HeadingAxes axes = model.axes(heading);
+  for (const auto& [post, axis_xy] : seeds.post_points) {
+    const Eigen::Vector2d s = SeedPositions::behind_post(o.hull, post, axis_xy, axes);
+    if (auto f = scored_seed(model, cal, ranges, classes, heading, s)) pairs.emplace_back(f->score, std::move(*f));
+  }
   if (pairs_pin_the_pose(model, classes, pairs)) return pairs;
   auto add = [&](const Eigen::Vector2d& s) {
     if (auto f = scored_seed(model, cal, ranges, classes, heading, s)) ranked.emplace_back(f->score, std::move(*f));

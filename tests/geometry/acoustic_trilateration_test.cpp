@@ -49,11 +49,11 @@ struct Scene {
   }
 };
 
-// The estimator's options for the test's leader: a disc without the frame's posts, so a beam's
-// silence says nothing about where posts would be (silent_cone_excludes_posts off).
+// The estimator's options for the test's leader: a disc without the frame's posts (no echo comes
+// off a post, and a beam's silence says nothing about where posts would be).
 AcousticTrilaterationOptions disc_options() {
   AcousticTrilaterationOptions o;
-  o.silent_cone_excludes_posts = false;
+  o.hull.model_posts = false;
   return o;
 }
 
@@ -219,58 +219,6 @@ TEST(AcousticEchoModel, TheHeadingIndexIsTheFirstHypothesisWithinOneDegree) {
 
 // A pose with a frame post well inside beam 0's cone and no part of the body in it: a beam that
 // heard only the background rules it out when posts must echo (the default), not otherwise.
-TEST(AcousticEchoModel, ASilentBeamRulesOutAPoseWithAPostInsideItsCone) {
-  const SensorRig rig = SensorRig::paper_default();
-  AcousticTrilaterationOptions off;
-  off.silent_cone_excludes_posts = false;
-  const AcousticEchoModel on_model(rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
-  const AcousticEchoModel off_model(rig, off, EnvironmentMap::from_pool({}));
-  ASSERT_EQ(on_model.audible_parts().size(), 5u);
-  ASSERT_EQ(off_model.audible_parts().size(), 3u);
-  const double inner = on_model.beams()[0].half_angle_rad - 3.0 * M_PI / 180.0;  // beyond the margin
-  std::optional<Eigen::Vector2d> found;
-  for (double x = 0.3; x <= 1.7 && !found; x += 0.01)
-    for (double y = 0.5; y <= 2.0 && !found; y += 0.01) {
-      const Eigen::Vector2d xy(x, y);
-      bool body = false;
-      for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard})
-        body = body || on_model.part_off_axis_rad(0, p, xy, 0.0) < on_model.beams()[0].half_angle_rad + 0.1;
-      if (!body && on_model.part_off_axis_rad(0, HullPart::kPostPort, xy, 0.0) < inner) found = xy;
-    }
-  ASSERT_TRUE(found.has_value());
-  EXPECT_TRUE(on_model.audible_part_inside_cone(0, *found, 0.0));
-  EXPECT_FALSE(off_model.audible_part_inside_cone(0, *found, 0.0));
-
-  // Beam 0 heard the wall, the other three something the pose may explain.
-  const Eigen::VectorXd ranges = Eigen::Vector4d(3.5, 1.0, 1.0, 1.0);
-  const std::vector<EchoClass> classes = {EchoClass::kBackground, EchoClass::kCandidate, EchoClass::kCandidate,
-                                          EchoClass::kCandidate};
-  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, 4);
-  int v_on = -1, v_off = -1;
-  const double s_on = score_pose(on_model, cal, ranges, classes, *found, 0.0, nullptr, &v_on);
-  const double s_off = score_pose(off_model, cal, ranges, classes, *found, 0.0, nullptr, &v_off);
-  EXPECT_EQ(v_on, 1);
-  EXPECT_EQ(v_off, 0);
-  EXPECT_DOUBLE_EQ(s_on - s_off, AcousticTrilaterationOptions{}.outlier_cost);
-
-  // The solver sees it too: the silent beam's post constraints, one of them violated there.
-  HeadingFit fit;
-  fit.xy = *found;
-  fit.association.assign(4, std::nullopt);
-  const HeadingResiduals r_on = heading_fit_residuals(on_model, fit, &classes);
-  const HeadingResiduals r_off = heading_fit_residuals(off_model, fit, &classes);
-  ASSERT_EQ(r_on.cones.size(), 5u);
-  ASSERT_EQ(r_off.cones.size(), 3u);
-  double post = 0.0, body = 0.0;
-  for (const BeamConeCost& c : r_on.cones) {
-    double res = 0.0;
-    c(found->data(), &res);
-    (is_body_part(c.part) ? body : post) += res;
-  }
-  EXPECT_EQ(body, 0.0);
-  EXPECT_GT(post, 1.0);
-}
-
 TEST(AcousticTrilateration, ALatestPingThePreviousOnesOutvoteIsNotUsed) {
   Scene scene;
   const Eigen::Vector2d truth(1.05, 1.0);

@@ -145,6 +145,15 @@ struct AcousticTrilaterationOptions {
   int starts = 2;                       ///< distinct starting positions refined per heading hypothesis
   double seed_step_deg = 1.0;           ///< bearing step of the starting-position sweep
   double seed_coarse_step_deg = 2.0;    ///< the sweep's first pass; seed_step_deg then refines its best bearings
+  /// With hull.model_posts: also seed where two beams' echoes come off the same frame post. A
+  /// post is vertical, so its echo range is horizontal: the two range circles (grown by the
+  /// post's radius) meet at its axis, and each heading places the leader behind that point.
+  /// Near the head a turned leader's posts ring two beams while its hull rings a third, and
+  /// neither the reference-point intersections nor the sweep start near that pose.
+  bool post_seeds = true;
+  /// A ranger reports its first echo: an echo is not matched to a part that lies more than the
+  /// association gate behind an audible part inside the cone by more than cone_margin_deg.
+  bool first_echo_nearest = true;
   /// A heading skips the bearing sweep when one of the range circles' pairwise intersections,
   /// after its radial step, explains every candidate echo, three or more, at a score below this
   /// (5: half an unexplained echo's cost). The sweep finds the bearing where the circles do not
@@ -211,6 +220,10 @@ struct AcousticTrilaterationOptions {
     v("seed_step_deg", seed_step_deg, "bearing step of the starting-position sweep [deg]");
     v("seed_coarse_step_deg", seed_coarse_step_deg,
       "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
+    v("post_seeds", post_seeds,
+      "with hull.model_posts: also seed where two beams' echoes come off the same frame post");
+    v("first_echo_nearest", first_echo_nearest,
+      "an echo is not matched to a part behind an audible part surely inside the cone (the first echo)");
     v("sweep_skip_score", sweep_skip_score,
       "a heading skips the bearing sweep when a pairwise range-circle seed explains every candidate echo below this score; 0: always sweep");
     v("start_skip_score", start_skip_score,

@@ -1,0 +1,111 @@
+// AcousticEchoModel, the acoustic estimator's model of what a ranger hears: which parts of the
+// leader a silent beam rules out, and which part an echo can come off (the first echo: the
+// nearest audible surface inside the cone).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+
+#include "geometry/acoustic_echo_model.hpp"
+#include "geometry/acoustic_heading_fit.hpp"
+#include "geometry/acoustic_heading_residuals.hpp"
+#include "trifuse/geometry/acoustic_trilateration.hpp"
+
+namespace trifuse::geometry {
+namespace {
+
+TEST(AcousticEchoModel, ASilentBeamRulesOutAPoseWithAPostInsideItsCone) {
+  const SensorRig rig = SensorRig::paper_default();
+  AcousticTrilaterationOptions off;
+  off.silent_cone_excludes_posts = false;
+  const AcousticEchoModel on_model(rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel off_model(rig, off, EnvironmentMap::from_pool({}));
+  ASSERT_EQ(on_model.audible_parts().size(), 5u);
+  ASSERT_EQ(off_model.audible_parts().size(), 3u);
+  const double inner = on_model.beams()[0].half_angle_rad - 3.0 * M_PI / 180.0;  // beyond the margin
+  std::optional<Eigen::Vector2d> found;
+  for (double x = 0.3; x <= 1.7 && !found; x += 0.01)
+    for (double y = 0.5; y <= 2.0 && !found; y += 0.01) {
+      const Eigen::Vector2d xy(x, y);
+      bool body = false;
+      for (HullPart p : {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard})
+        body = body || on_model.part_off_axis_rad(0, p, xy, 0.0) < on_model.beams()[0].half_angle_rad + 0.1;
+      if (!body && on_model.part_off_axis_rad(0, HullPart::kPostPort, xy, 0.0) < inner) found = xy;
+    }
+  ASSERT_TRUE(found.has_value());
+  EXPECT_TRUE(on_model.audible_part_inside_cone(0, *found, 0.0));
+  EXPECT_FALSE(off_model.audible_part_inside_cone(0, *found, 0.0));
+
+  // Beam 0 heard the wall, the other three something the pose may explain.
+  const Eigen::VectorXd ranges = Eigen::Vector4d(3.5, 1.0, 1.0, 1.0);
+  const std::vector<EchoClass> classes = {EchoClass::kBackground, EchoClass::kCandidate, EchoClass::kCandidate,
+                                          EchoClass::kCandidate};
+  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, 4);
+  int v_on = -1, v_off = -1;
+  const double s_on = score_pose(on_model, cal, ranges, classes, *found, 0.0, nullptr, &v_on);
+  const double s_off = score_pose(off_model, cal, ranges, classes, *found, 0.0, nullptr, &v_off);
+  EXPECT_EQ(v_on, 1);
+  EXPECT_EQ(v_off, 0);
+  EXPECT_DOUBLE_EQ(s_on - s_off, AcousticTrilaterationOptions{}.outlier_cost);
+
+  // The solver sees it too: the silent beam's post constraints, one of them violated there.
+  HeadingFit fit;
+  fit.xy = *found;
+  fit.association.assign(4, std::nullopt);
+  const HeadingResiduals r_on = heading_fit_residuals(on_model, fit, &classes);
+  const HeadingResiduals r_off = heading_fit_residuals(off_model, fit, &classes);
+  ASSERT_EQ(r_on.cones.size(), 5u);
+  ASSERT_EQ(r_off.cones.size(), 3u);
+  double post = 0.0, body = 0.0;
+  for (const BeamConeCost& c : r_on.cones) {
+    double res = 0.0;
+    c(found->data(), &res);
+    (is_body_part(c.part) ? body : post) += res;
+  }
+  EXPECT_EQ(body, 0.0);
+  EXPECT_GT(post, 1.0);
+}
+
+// With first_echo_nearest an echo at a post's range is not the post's when an audible part
+// surely inside the cone (the hull, here) lies nearer by more than the association gate: that
+// part would have answered first. Without it the echo is matched to whichever part fits.
+TEST(AcousticEchoModel, AnEchoDoesNotComeOffAPartBehindOneSurelyInTheCone) {
+  const SensorRig rig = SensorRig::paper_default();
+  AcousticTrilaterationOptions off;
+  off.first_echo_nearest = false;
+  const AcousticEchoModel on_model(rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel off_model(rig, off, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, 4);
+  const double half = on_model.beams()[1].half_angle_rad, margin = 1.5 * M_PI / 180;
+  // A pose where ranger 1's cone holds the hull well inside and a post inside too, farther by
+  // more than the gate (0.03 m + 4 sigma).
+  std::optional<Eigen::Vector2d> found;
+  double heading = 0.0, post_range = 0.0;
+  for (double h : {M_PI / 4, -M_PI / 4})
+    for (double x = 0.6; x <= 1.4 && !found; x += 0.01)
+      for (double y = 0.4; y <= 1.5 && !found; y += 0.01) {
+        const Eigen::Vector2d xy(x, y);
+        const double hull = on_model.part_range_m(1, HullPart::kHull, xy, h);
+        for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) {
+          const double r = on_model.part_range_m(1, post, xy, h);
+          if (found || on_model.part_off_axis_rad(1, HullPart::kHull, xy, h) > half - 2 * margin ||
+              on_model.part_off_axis_rad(1, post, xy, h) > half || r < hull + 0.1)
+            continue;
+          found = xy, heading = h, post_range = r;
+        }
+      }
+  ASSERT_TRUE(found.has_value());
+  const auto a_off = off_model.associate(1, post_range, *found, heading, cal, 0.03);
+  ASSERT_TRUE(a_off.has_value());
+  EXPECT_FALSE(is_body_part(a_off->part));
+  EXPECT_NEAR(a_off->model_range_m, post_range, 1e-12);
+  EXPECT_FALSE(on_model.associate(1, post_range, *found, heading, cal, 0.03).has_value());
+  // The hull's own range is matched to the hull either way.
+  const double hull = on_model.part_range_m(1, HullPart::kHull, *found, heading);
+  const auto a_on = on_model.associate(1, hull, *found, heading, cal, 0.03);
+  ASSERT_TRUE(a_on.has_value());
+  EXPECT_TRUE(is_body_part(a_on->part));
+}
+
+}  // namespace
+}  // namespace trifuse::geometry

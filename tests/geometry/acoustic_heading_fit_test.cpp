@@ -1,0 +1,86 @@
+// The acoustic estimator's search for one heading hypothesis (acoustic_heading_fit): its starting
+// points, here those where two beams' echoes come off the same frame post (post_seeds), on echoes
+// the estimator's own model predicts for a turned leader beside the head.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "geometry/acoustic_echo_model.hpp"
+#include "geometry/acoustic_heading_fit.hpp"
+#include "trifuse/geometry/acoustic_trilateration.hpp"
+
+namespace trifuse::geometry {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Each ranger's first echo by the model: the nearest part 1 deg or more inside its cone, else
+// its background's first surface. `post_rangers` counts the rangers whose echo is a post's.
+Eigen::VectorXd model_echoes(const AcousticEchoModel& m, const Eigen::Vector2d& xy, double heading,
+                             int& post_rangers) {
+  Eigen::VectorXd r(static_cast<Eigen::Index>(m.beams().size()));
+  post_rangers = 0;
+  for (std::size_t i = 0; i < m.beams().size(); ++i) {
+    const int ri = static_cast<int>(i);
+    double best = std::numeric_limits<double>::infinity();
+    bool post = false;
+    for (int k = 0; k < kHullPartCount; ++k) {
+      const auto part = static_cast<HullPart>(k);
+      if (m.part_off_axis_rad(ri, part, xy, heading) > m.beams()[i].half_angle_rad - kDeg) continue;
+      const double range = m.part_range_m(ri, part, xy, heading);
+      if (range < best) best = range, post = !is_body_part(part);
+    }
+    post_rangers += std::isfinite(best) && post ? 1 : 0;
+    r[static_cast<Eigen::Index>(i)] = std::isfinite(best) ? best : m.beams()[i].background.nearest_m;
+  }
+  return r;
+}
+
+// A leader turned right at x 0.8, y 0.7 (the quick grid's x080_y070_R): two beams hear its
+// starboard post, one its hull, one the wall. The reference-point seeds assume every echo is the
+// body's; a post seed starts at the pose.
+TEST(AcousticHeadingFit, APostHeardByTwoBeamsSeedsTheTurnedLeaderBesideTheHead) {
+  const SensorRig rig = SensorRig::paper_default();
+  AcousticTrilaterationOptions off;
+  off.post_seeds = false;
+  const AcousticEchoModel on_model(rig, AcousticTrilaterationOptions{}, EnvironmentMap::from_pool({}));
+  const AcousticEchoModel off_model(rig, off, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, rig.rangers.size());
+  const Eigen::Vector2d truth(0.8, 0.7);
+  const double heading = -45 * kDeg;
+  int post_rangers = 0;
+  const Eigen::VectorXd ranges = model_echoes(on_model, truth, heading, post_rangers);
+  ASSERT_GE(post_rangers, 2);
+  std::vector<EchoClass> classes;
+  ASSERT_FALSE(on_model.classify(RangeReadings{ranges, Eigen::VectorXd::Zero(ranges.size())}, classes));
+  ASSERT_GE(std::count(classes.begin(), classes.end(), EchoClass::kCandidate), 3);
+
+  const SeedPositions on_seeds = seed_positions(on_model, ranges, classes);
+  const SeedPositions off_seeds = seed_positions(off_model, ranges, classes);
+  EXPECT_TRUE(off_seeds.post_points.empty());
+  ASSERT_FALSE(on_seeds.post_points.empty());
+  EXPECT_EQ(on_seeds.points.size(), off_seeds.points.size());
+  // One post point is where that post stands, and behind it, at the truth's heading, the leader.
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& [post, axis] : on_seeds.post_points)
+    nearest = std::min(nearest, (SeedPositions::behind_post(on_model.options().hull, post, axis, HeadingAxes(heading)) - truth).norm());
+  EXPECT_LT(nearest, 1e-6);
+
+  // Scored, that seed explains every echo: it pins the pose, and the sweep is skipped. Without
+  // the post seeds no reference-point intersection does, and the heading sweeps.
+  const RankedSeeds on = rank_seeds(on_model, cal, ranges, classes, heading, on_seeds);
+  const RankedSeeds sweep = rank_seeds(off_model, cal, ranges, classes, heading, off_seeds);
+  EXPECT_LE(on.seeds.size(), on_seeds.points.size() + on_seeds.post_points.size());
+  EXPECT_GT(sweep.seeds.size(), off_seeds.points.size() + 10);
+  const HeadingFit& best = on.seeds[on.order.front()].second;
+  EXPECT_LT((best.xy - truth).norm(), 1e-3) << best.xy.transpose();
+  EXPECT_LT(on.best_score(), 0.1);
+  EXPECT_GT(sweep.seeds[sweep.order.front()].first, 0.1);
+  const HeadingFit fit = refine_seeds(on_model, cal, ranges, classes, on, false);
+  ASSERT_TRUE(fit.solved);
+  EXPECT_LT((fit.xy - truth).norm(), 1e-3) << fit.xy.transpose();
+}
+
+}  // namespace
+}  // namespace trifuse::geometry
