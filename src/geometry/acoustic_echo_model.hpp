@@ -5,7 +5,6 @@
 #pragma once
 
 #include <algorithm>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -86,6 +85,7 @@ class AcousticEchoModel {
   /// The parts a beam that heard only the background must not have inside its cone: the body
   /// (hull, thrusters) and, with hull.model_posts and silent_cone_excludes_posts, the frame posts.
   const std::vector<HullPart>& audible_parts() const { return audible_parts_; }
+  /// True when `p` is one of audible_parts(): a part that answers a beam whose cone holds it.
   bool is_audible(HullPart p) const { return std::find(audible_parts_.begin(), audible_parts_.end(), p) != audible_parts_.end(); }
   /// True when one of audible_parts() is inside ranger i's cone by more than the margin and
   /// within its range limits: such a beam must have heard the leader.

@@ -57,9 +57,9 @@ double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal
                   int min_echoes = 0);
 
 /// The seeds of one heading, scored: the sweep at the options' seed_coarse_step_deg, then at
-/// seed_step_deg around its best few bearings, then the pairwise points; only the pairwise
-/// points when one of them explains every candidate echo (three or more) below the options'
-/// sweep_skip_score.
+/// seed_step_deg around its best few bearings, then the pairwise points (the reference point's,
+/// then the posts' placed behind them at this heading); only the pairwise points when one of
+/// them explains every candidate echo (three or more) below the options' sweep_skip_score.
 struct RankedSeeds {
   double heading_rad = 0.0;
   std::vector<std::pair<double, HeadingFit>> seeds;  ///< (score, seed after its radial step)
