@@ -214,7 +214,9 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
     model_m[k] = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     const Eigen::Vector3d nearest(q[0], q[1], q[2]);
     inside[k] = cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_outer_edge);
+    // A blocker must be one the ranger can hear: audible, surely inside, within its range limits.
     if (options_.first_echo_nearest && inside[k] && model_m[k] < nearest_m && is_audible(part) &&
+        model_m[k] >= b.min_range_m && model_m[k] <= b.max_range_m &&
         cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_inner_edge))
       nearest_m = model_m[k];
   }

@@ -107,5 +107,42 @@ TEST(AcousticEchoModel, AnEchoDoesNotComeOffAPartBehindOneSurelyInTheCone) {
   EXPECT_TRUE(is_body_part(a_on->part));
 }
 
+// A part nearer than the ranger's minimum range is not heard, so it answers nothing first: an
+// echo off a post behind it is still the post's. (A frame whose posts stand 2 cm beside the
+// axis, so that one is inside the cone behind the hull.)
+TEST(AcousticEchoModel, APartInsideTheRangersBlankingDistanceDoesNotHideThePartBehindIt) {
+  const SensorRig rig = SensorRig::paper_default();
+  AcousticTrilaterationOptions o;
+  o.hull.post_lateral_m = 0.02;
+  const AcousticEchoModel model(rig, o, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, 4);
+  const AcousticBeam& beam = model.beams()[1];
+  const double margin = 1.5 * M_PI / 180;
+  std::optional<Eigen::Vector2d> found;
+  double heading = 0.0, post_range = 0.0;
+  for (double h = -M_PI / 2; h <= M_PI / 2 + 1e-9; h += M_PI / 36)
+    for (double x = 0.7; x <= 1.3 && !found; x += 0.005)
+      for (double y = 0.3; y <= 0.9 && !found; y += 0.005) {
+        const Eigen::Vector2d xy(x, y);
+        const double hull = model.part_range_m(1, HullPart::kHull, xy, h);
+        if (hull >= beam.min_range_m || model.part_off_axis_rad(1, HullPart::kHull, xy, h) > beam.half_angle_rad - 2 * margin)
+          continue;
+        bool body_heard = false;  // no other body part may be heard in front of the post either
+        for (HullPart p : {HullPart::kThrusterPort, HullPart::kThrusterStarboard})
+          body_heard = body_heard || (model.part_range_m(1, p, xy, h) >= beam.min_range_m &&
+                                      model.part_off_axis_rad(1, p, xy, h) < beam.half_angle_rad + margin);
+        for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) {
+          const double r = model.part_range_m(1, post, xy, h);
+          if (found || body_heard || model.part_off_axis_rad(1, post, xy, h) > beam.half_angle_rad || r < hull + 0.1)
+            continue;
+          found = xy, heading = h, post_range = r;
+        }
+      }
+  ASSERT_TRUE(found.has_value());
+  const auto a = model.associate(1, post_range, *found, heading, cal, 0.03);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_FALSE(is_body_part(a->part));
+}
+
 }  // namespace
 }  // namespace trifuse::geometry

@@ -152,7 +152,8 @@ struct AcousticTrilaterationOptions {
   /// neither the reference-point intersections nor the sweep start near that pose.
   bool post_seeds = true;
   /// A ranger reports its first echo: an echo is not matched to a part that lies more than the
-  /// association gate behind an audible part inside the cone by more than cone_margin_deg.
+  /// association gate behind an audible part inside the cone by more than cone_margin_deg and
+  /// within the ranger's range limits (a part inside its blanking distance is not heard).
   bool first_echo_nearest = true;
   /// A heading skips the bearing sweep when one of the range circles' pairwise intersections,
   /// after its radial step, explains every candidate echo, three or more, at a score below this
