@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <optional>
+#include <vector>
 
 #include "geometry/acoustic_echo_model.hpp"
 #include "geometry/acoustic_heading_fit.hpp"
@@ -66,6 +68,31 @@ TEST(AcousticEchoModel, ASilentBeamRulesOutAPoseWithAPostInsideItsCone) {
   EXPECT_GT(post, 1.0);
 }
 
+// A leader pose at which ranger 1's cone holds a frame post at least 0.1 m behind the hull, and
+// `hull_ok(xy, heading)` holds: the first found over `headings` and the near half of the pool.
+struct PostBehindHull {
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+  double heading_rad = 0.0;
+  double post_range_m = 0.0;
+};
+std::optional<PostBehindHull> find_post_behind_hull(const AcousticEchoModel& m, const std::vector<double>& headings,
+                                                    double step_m,
+                                                    const std::function<bool(const Eigen::Vector2d&, double)>& hull_ok) {
+  for (double h : headings)
+    for (double x = 0.6; x <= 1.4; x += step_m)
+      for (double y = 0.3; y <= 1.5; y += step_m) {
+        const Eigen::Vector2d xy(x, y);
+        if (!hull_ok(xy, h)) continue;
+        const double hull = m.part_range_m(1, HullPart::kHull, xy, h);
+        for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) {
+          const double r = m.part_range_m(1, post, xy, h);
+          if (m.part_off_axis_rad(1, post, xy, h) <= m.beams()[1].half_angle_rad && r >= hull + 0.1)
+            return PostBehindHull{xy, h, r};
+        }
+      }
+  return std::nullopt;
+}
+
 // With first_echo_nearest an echo at a post's range is not the post's when an audible part
 // surely inside the cone (the hull, here) lies nearer by more than the association gate: that
 // part would have answered first. Without it the echo is matched to whichever part fits.
@@ -79,30 +106,20 @@ TEST(AcousticEchoModel, AnEchoDoesNotComeOffAPartBehindOneSurelyInTheCone) {
   const double half = on_model.beams()[1].half_angle_rad, margin = 1.5 * M_PI / 180;
   // A pose where ranger 1's cone holds the hull well inside and a post inside too, farther by
   // more than the gate (0.03 m + 4 sigma).
-  std::optional<Eigen::Vector2d> found;
-  double heading = 0.0, post_range = 0.0;
-  for (double h : {M_PI / 4, -M_PI / 4})
-    for (double x = 0.6; x <= 1.4 && !found; x += 0.01)
-      for (double y = 0.4; y <= 1.5 && !found; y += 0.01) {
-        const Eigen::Vector2d xy(x, y);
-        const double hull = on_model.part_range_m(1, HullPart::kHull, xy, h);
-        for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) {
-          const double r = on_model.part_range_m(1, post, xy, h);
-          if (found || on_model.part_off_axis_rad(1, HullPart::kHull, xy, h) > half - 2 * margin ||
-              on_model.part_off_axis_rad(1, post, xy, h) > half || r < hull + 0.1)
-            continue;
-          found = xy, heading = h, post_range = r;
-        }
-      }
+  const auto found = find_post_behind_hull(on_model, {M_PI / 4, -M_PI / 4}, 0.01, [&](const Eigen::Vector2d& xy, double h) {
+    return on_model.part_off_axis_rad(1, HullPart::kHull, xy, h) <= half - 2 * margin;
+  });
   ASSERT_TRUE(found.has_value());
-  const auto a_off = off_model.associate(1, post_range, *found, heading, cal, 0.03);
+  const Eigen::Vector2d xy = found->xy;
+  const double heading = found->heading_rad, post_range = found->post_range_m;
+  const auto a_off = off_model.associate(1, post_range, xy, heading, cal, 0.03);
   ASSERT_TRUE(a_off.has_value());
   EXPECT_FALSE(is_body_part(a_off->part));
   EXPECT_NEAR(a_off->model_range_m, post_range, 1e-12);
-  EXPECT_FALSE(on_model.associate(1, post_range, *found, heading, cal, 0.03).has_value());
+  EXPECT_FALSE(on_model.associate(1, post_range, xy, heading, cal, 0.03).has_value());
   // The hull's own range is matched to the hull either way.
-  const double hull = on_model.part_range_m(1, HullPart::kHull, *found, heading);
-  const auto a_on = on_model.associate(1, hull, *found, heading, cal, 0.03);
+  const double hull = on_model.part_range_m(1, HullPart::kHull, xy, heading);
+  const auto a_on = on_model.associate(1, hull, xy, heading, cal, 0.03);
   ASSERT_TRUE(a_on.has_value());
   EXPECT_TRUE(is_body_part(a_on->part));
 }
@@ -118,28 +135,21 @@ TEST(AcousticEchoModel, APartInsideTheRangersBlankingDistanceDoesNotHideThePartB
   const AcousticCalibration cal = default_calibration(AcousticTrilaterationOptions{}, 4);
   const AcousticBeam& beam = model.beams()[1];
   const double margin = 1.5 * M_PI / 180;
-  std::optional<Eigen::Vector2d> found;
-  double heading = 0.0, post_range = 0.0;
-  for (double h = -M_PI / 2; h <= M_PI / 2 + 1e-9; h += M_PI / 36)
-    for (double x = 0.7; x <= 1.3 && !found; x += 0.005)
-      for (double y = 0.3; y <= 0.9 && !found; y += 0.005) {
-        const Eigen::Vector2d xy(x, y);
-        const double hull = model.part_range_m(1, HullPart::kHull, xy, h);
-        if (hull >= beam.min_range_m || model.part_off_axis_rad(1, HullPart::kHull, xy, h) > beam.half_angle_rad - 2 * margin)
-          continue;
-        bool body_heard = false;  // no other body part may be heard in front of the post either
-        for (HullPart p : {HullPart::kThrusterPort, HullPart::kThrusterStarboard})
-          body_heard = body_heard || (model.part_range_m(1, p, xy, h) >= beam.min_range_m &&
-                                      model.part_off_axis_rad(1, p, xy, h) < beam.half_angle_rad + margin);
-        for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) {
-          const double r = model.part_range_m(1, post, xy, h);
-          if (found || body_heard || model.part_off_axis_rad(1, post, xy, h) > beam.half_angle_rad || r < hull + 0.1)
-            continue;
-          found = xy, heading = h, post_range = r;
-        }
-      }
+  std::vector<double> headings;
+  for (int k = -18; k <= 18; ++k) headings.push_back(k * M_PI / 36);
+  // The hull surely in the cone but inside the blanking distance, no thruster heard in front of the post.
+  const auto found = find_post_behind_hull(model, headings, 0.005, [&](const Eigen::Vector2d& xy, double h) {
+    if (model.part_range_m(1, HullPart::kHull, xy, h) >= beam.min_range_m ||
+        model.part_off_axis_rad(1, HullPart::kHull, xy, h) > beam.half_angle_rad - 2 * margin)
+      return false;
+    for (HullPart p : {HullPart::kThrusterPort, HullPart::kThrusterStarboard})
+      if (model.part_range_m(1, p, xy, h) >= beam.min_range_m &&
+          model.part_off_axis_rad(1, p, xy, h) < beam.half_angle_rad + margin)
+        return false;
+    return true;
+  });
   ASSERT_TRUE(found.has_value());
-  const auto a = model.associate(1, post_range, *found, heading, cal, 0.03);
+  const auto a = model.associate(1, found->post_range_m, found->xy, found->heading_rad, cal, 0.03);
   ASSERT_TRUE(a.has_value());
   EXPECT_FALSE(is_body_part(a->part));
 }
