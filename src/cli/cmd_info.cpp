@@ -37,7 +37,7 @@ struct InfoArgs {
 };
 
 void print_build() {
-  std::cout << "trifuse " << build_info::kVersion << " (" << build_info::kGitRevision << ")\n"
+  std::cout << build_info::version_line() << "\n"
             << "  compiler:   " << build_info::kCompiler << ", " << build_info::kBuildType << "\n"
             << "  layers:     core data sim fusion eval" << (build_info::kWithGeometry ? " geometry" : "")
             << (build_info::kWithTorch ? " learned" : "") << "\n"

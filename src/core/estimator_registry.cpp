@@ -153,12 +153,10 @@ std::string saved_by(const std::string& path) {
   return "";
 }
 
-std::string this_trifuse() { return std::string("trifuse ") + build_info::kVersion + " (" + build_info::kGitRevision + ")"; }
-
 // ", saved by trifuse X (rev) and read by trifuse Y (rev)" when the file says who wrote it and
 // that is not this build; "" otherwise.
 std::string provenance(const std::string& path) {
-  const std::string by = saved_by(path), self = this_trifuse();
+  const std::string by = saved_by(path), self = build_info::version_line();
   return by.empty() || by == self ? "" : " (saved by " + by + ", read by " + self + ")";
 }
 

@@ -8,7 +8,7 @@
 namespace trifuse::data {
 
 std::string DatasetHeader::default_created_by() {
-  return std::string("trifuse ") + build_info::kVersion + " (" + build_info::kGitRevision + ")";
+  return build_info::version_line();
 }
 
 DatasetHeader DatasetHeader::from_yaml(const YAML::Node& node, const std::string& source) {

@@ -55,7 +55,7 @@ void what_was_run(std::ostringstream& s, const ExperimentConfig& cfg, const Benc
   s << "## What was run\n\n";
   s << "- Experiment `" << cfg.name << "` from `" << cfg.source << "`";
   for (const auto& o : cfg.overrides) s << ", `--set " << o << "`";
-  s << "; seed " << cfg.seed << "; trifuse " << build_info::kVersion << " (" << build_info::kGitRevision << "); "
+  s << "; seed " << cfg.seed << "; " << build_info::version_line() << "; "
     << r.threads << " test worker(s); " << f(r.wall_s, 1) << " s in all.\n";
   for (const auto& kv : r.dataset_dirs) s << "- Dataset `" << kv.first << "`: `" << kv.second << "`.\n";
   std::map<std::string, std::size_t> train, test;

@@ -50,6 +50,7 @@ AcousticEchoModel::AcousticEchoModel(const SensorRig& rig, const AcousticTrilate
   audible_parts_ = {HullPart::kHull, HullPart::kThrusterPort, HullPart::kThrusterStarboard};
   if (o.hull.model_posts && o.silent_cone_excludes_posts)
     audible_parts_.insert(audible_parts_.end(), {HullPart::kPostPort, HullPart::kPostStarboard});
+  for (HullPart p : audible_parts_) audible_[static_cast<std::size_t>(p)] = true;
   const auto& h = o.heading_hypotheses_deg;
   for (std::size_t i = 0; i < h.size(); ++i) {
     heading_rad_.push_back(h[i] * kDeg);

@@ -4,7 +4,7 @@
 // noise. Shared by estimate() and fit().
 #pragma once
 
-#include <algorithm>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -86,7 +86,7 @@ class AcousticEchoModel {
   /// (hull, thrusters) and, with hull.model_posts and silent_cone_excludes_posts, the frame posts.
   const std::vector<HullPart>& audible_parts() const { return audible_parts_; }
   /// True when `p` is one of audible_parts(): a part that answers a beam whose cone holds it.
-  bool is_audible(HullPart p) const { return std::find(audible_parts_.begin(), audible_parts_.end(), p) != audible_parts_.end(); }
+  bool is_audible(HullPart p) const { return audible_[static_cast<std::size_t>(p)]; }
   /// True when one of audible_parts() is inside ranger i's cone by more than the margin and
   /// within its range limits: such a beam must have heard the leader.
   bool audible_part_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading_rad) const;
@@ -104,6 +104,7 @@ class AcousticEchoModel {
   std::vector<HeadingAxes> heading_axes_;  ///< their axes
   bool distinct_headings_ = true;    ///< no two hypotheses within 2 deg: heading_index() may match exactly
   std::vector<HullPart> audible_parts_;  ///< audible_parts(): fixed by the options at construction
+  std::array<bool, kHullPartCount> audible_{};  ///< is_audible(), per part: the same list as flags
 };
 
 /// An AcousticCalibration with the options' defaults for `rangers` rangers.

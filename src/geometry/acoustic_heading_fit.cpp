@@ -101,9 +101,9 @@ std::optional<Eigen::Vector2d> forward_intersection(const AcousticBeam& bi, cons
 
 Eigen::Vector2d SeedPositions::behind_post(const LeaderHullOptions& hull, HullPart post, const Eigen::Vector2d& axis_xy,
                                            const HeadingAxes& axes) {
-  // The post's axis is at (post_along_m, -+post_lateral_m) in the leader frame (hull_part_range).
-  const double b0 = (post == HullPart::kPostPort ? -1.0 : 1.0) * hull.post_lateral_m;
-  return axis_xy - hull.post_along_m * Eigen::Vector2d(axes.fx, axes.fy) - b0 * Eigen::Vector2d(axes.lx, axes.ly);
+  // The post's axis is at (post_along_m, its lateral offset) in the leader frame (hull_part_range).
+  return axis_xy - hull.post_along_m * Eigen::Vector2d(axes.fx, axes.fy) -
+         post_lateral_offset_m(hull, post) * Eigen::Vector2d(axes.lx, axes.ly);
 }
 
 // Starting points: a sweep over bearing at the median horizontal range (from the middle of the
@@ -150,8 +150,7 @@ SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::Vector
       // A post spans the water column: its nearest point is at the ranger's depth, the range horizontal.
       const auto ri = ranges[static_cast<Eigen::Index>(cand[p])] + post_radius;
       const auto rj = ranges[static_cast<Eigen::Index>(cand[q])] + post_radius;
-      if (auto x = forward_intersection(bi, bj, ri, rj))
-        for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) out.post_points.emplace_back(post, *x);
+      if (auto x = forward_intersection(bi, bj, ri, rj)) out.post_points.push_back(*x);
     }
   return out;
 }
@@ -315,10 +314,11 @@ std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel&
   for (const auto& p : seeds.points)
     if (auto f = scored_seed(model, cal, ranges, classes, heading, p)) pairs.emplace_back(f->score, std::move(*f));
   const HeadingAxes axes = model.axes(heading);
-  for (const auto& [post, axis_xy] : seeds.post_points) {
-    const Eigen::Vector2d s = SeedPositions::behind_post(o.hull, post, axis_xy, axes);
-    if (auto f = scored_seed(model, cal, ranges, classes, heading, s)) pairs.emplace_back(f->score, std::move(*f));
-  }
+  for (const Eigen::Vector2d& axis_xy : seeds.post_points)
+    for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) {
+      const Eigen::Vector2d s = SeedPositions::behind_post(o.hull, post, axis_xy, axes);
+      if (auto f = scored_seed(model, cal, ranges, classes, heading, s)) pairs.emplace_back(f->score, std::move(*f));
+    }
   if (pairs_pin_the_pose(model, classes, pairs)) return pairs;
   auto add = [&](const Eigen::Vector2d& s) {
     if (auto f = scored_seed(model, cal, ranges, classes, heading, s)) ranked.emplace_back(f->score, std::move(*f));

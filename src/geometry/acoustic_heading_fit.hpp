@@ -36,8 +36,8 @@ struct SeedPositions {
   double lo_rad = 0.0, hi_rad = 0.0;                 ///< the sweep's bearings (from +y toward +x)
   std::vector<Eigen::Vector2d> points;               ///< pairwise intersections
   /// Pairwise intersections of the circles a frame post's axis lies on (range + post radius),
-  /// one per pair of hearing beams and post: where the post would stand (world, horizontal).
-  std::vector<std::pair<HullPart, Eigen::Vector2d>> post_points;
+  /// one per pair of hearing beams: where either post would stand (world, horizontal).
+  std::vector<Eigen::Vector2d> post_points;
   /// The leader's reference point for a post at `axis_xy` under heading axes `axes`.
   static Eigen::Vector2d behind_post(const LeaderHullOptions& hull, HullPart post, const Eigen::Vector2d& axis_xy,
                                      const HeadingAxes& axes);

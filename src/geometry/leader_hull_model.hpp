@@ -35,6 +35,11 @@ T max0(const T& x) {
 
 }  // namespace hull_detail
 
+/// Lateral offset [m] of a frame post's axis from the leader's axis (port is -lateral).
+inline double post_lateral_offset_m(const LeaderHullOptions& h, HullPart post) {
+  return (post == HullPart::kPostPort ? -1.0 : 1.0) * h.post_lateral_m;
+}
+
 /// The leader's horizontal axes in the world for a heading (from +y toward -x): along the
 /// heading (fx, fy) and lateral to its right (lx, ly). Computed once per heading, not per call.
 struct HeadingAxes {
@@ -61,7 +66,7 @@ T hull_part_range(const LeaderHullOptions& h, HullPart part, const Eigen::Vector
   T dist;
   if (part == HullPart::kPostPort || part == HullPart::kPostStarboard) {
     // A vertical post spanning the water column: the nearest point is at the ranger's depth.
-    const double b0 = (part == HullPart::kPostPort ? -1.0 : 1.0) * h.post_lateral_m;
+    const double b0 = post_lateral_offset_m(h, part);
     const T da = a - T(h.post_along_m), db = b - T(b0);
     const T rho = sqrt_safe(da * da + db * db);
     const T rp = T(0.5 * h.post_diameter_m);

@@ -63,15 +63,16 @@ TEST(AcousticHeadingFit, APostHeardByTwoBeamsSeedsTheTurnedLeaderBesideTheHead) 
   EXPECT_EQ(on_seeds.points.size(), off_seeds.points.size());
   // One post point is where that post stands, and behind it, at the truth's heading, the leader.
   double nearest = std::numeric_limits<double>::infinity();
-  for (const auto& [post, axis] : on_seeds.post_points)
-    nearest = std::min(nearest, (SeedPositions::behind_post(on_model.options().hull, post, axis, HeadingAxes(heading)) - truth).norm());
+  for (const Eigen::Vector2d& axis : on_seeds.post_points)
+    for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard})
+      nearest = std::min(nearest, (SeedPositions::behind_post(on_model.options().hull, post, axis, HeadingAxes(heading)) - truth).norm());
   EXPECT_LT(nearest, 1e-6);
 
   // Scored, that seed explains every echo: it pins the pose, and the sweep is skipped. Without
   // the post seeds no reference-point intersection does, and the heading sweeps.
   const RankedSeeds on = rank_seeds(on_model, cal, ranges, classes, heading, on_seeds);
   const RankedSeeds sweep = rank_seeds(off_model, cal, ranges, classes, heading, off_seeds);
-  EXPECT_LE(on.seeds.size(), on_seeds.points.size() + on_seeds.post_points.size());
+  EXPECT_LE(on.seeds.size(), on_seeds.points.size() + 2 * on_seeds.post_points.size());
   EXPECT_GT(sweep.seeds.size(), off_seeds.points.size() + 10);
   const HeadingFit& best = on.seeds[on.order.front()].second;
   EXPECT_LT((best.xy - truth).norm(), 1e-3) << best.xy.transpose();
