@@ -6,8 +6,10 @@
 //   the default it would rule out the true pose wherever a post it expects sits in a silent cone;
 // - BM_EstimateFittedFrames: the estimator fitted on every other frame of a simulated dataset
 //   (its local echo offsets, temperatures and scales in use), timed over the other frames in turn,
-//   as a vehicle runs it. The dataset is a small simulation (3 x 2 locations, L/S/R, 8 frames a
-//   case), or TRIFUSE_BENCH_DATASET=DIR, e.g. a cached quick dataset under out/cache.
+//   as a vehicle runs it; BM_EstimateFittedFramesNoAlternatives the same without the association
+//   alternatives (their cost, as a ratio in one run). The dataset is a small simulation (3 x 2
+//   locations, L/S/R, 8 frames a case), or TRIFUSE_BENCH_DATASET=DIR, e.g. a cached quick
+//   dataset under out/cache.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -142,9 +144,9 @@ class EveryOther : public trifuse::LabelledSource {
   const Frames& f_;
 };
 
-void BM_EstimateFittedFrames(benchmark::State& state) {
+void fitted_frames(benchmark::State& state, AcousticTrilaterationOptions options) {
   const Frames& f = frames();
-  AcousticTrilateration est("acoustic", f.rig, {});
+  AcousticTrilateration est("acoustic", f.rig, std::move(options));
   est.fit(EveryOther(f));
   std::size_t i = 1;
   int valid = 0;
@@ -158,9 +160,18 @@ void BM_EstimateFittedFrames(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(f.obs.size() / 2);
 }
 
+void BM_EstimateFittedFrames(benchmark::State& s) { fitted_frames(s, {}); }
+// The same without the association alternatives (association_alternatives: none), for the ratio.
+void BM_EstimateFittedFramesNoAlternatives(benchmark::State& s) {
+  AcousticTrilaterationOptions o;
+  o.association_alternatives = trifuse::geometry::AssociationAlternatives::kNone;
+  fitted_frames(s, o);
+}
+
 }  // namespace
 
 BENCHMARK(BM_EstimateFittedFrames)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EstimateFittedFramesNoAlternatives)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateNear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateFar)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateFarOneHeading)->Unit(benchmark::kMicrosecond);

@@ -194,49 +194,73 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
   return associate(ranger, range_m, xy, heading, HeadingAxes(heading), cal, gate_m);
 }
 
-std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double range_m, const Eigen::Vector2d& xy,
-                                                            double heading, const HeadingAxes& axes,
-                                                            const AcousticCalibration& cal, double gate_m) const {
+AcousticEchoModel::EchoCandidates AcousticEchoModel::echo_candidates(int ranger, double range_m, const Eigen::Vector2d& xy,
+                                                                     const HeadingAxes& axes, double gate_m,
+                                                                     const AcousticCalibration& cal) const {
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
-  const double sigma = sigma_m(range_m, cal);
-  const double gate = gate_m + options_.association_gate_sigma * sigma;
-  double aspect = NAN;  // needed only once a part is inside the cone
-  std::optional<EchoAssociation> best;
-  double best_err = gate;
-  double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind
-  // Each part's range, and whether it is inside the cone (with the margin: it may ring the beam).
-  const int parts = part_count(options_.hull);
-  double model_m[kHullPartCount];
+  EchoCandidates out;
+  out.sigma_m = sigma_m(range_m, cal);
+  out.gate_m = gate_m + options_.association_gate_sigma * out.sigma_m;
+  out.parts = part_count(options_.hull);
   bool inside[kHullPartCount];
   double nearest_m = std::numeric_limits<double>::infinity();  // the nearest audible part surely in the cone
-  for (int k = 0; k < parts; ++k) {
+  for (int k = 0; k < out.parts; ++k) {
     const auto part = static_cast<HullPart>(k);
     double q[3];
-    model_m[k] = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
+    out.model_m[k] = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     const Eigen::Vector3d nearest(q[0], q[1], q[2]);
     inside[k] = cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_outer_edge);
     // A blocker must be one the ranger can hear: audible, surely inside, within its range limits.
-    if (options_.first_echo_nearest && inside[k] && model_m[k] < nearest_m && is_audible(part) &&
-        model_m[k] >= b.min_range_m && model_m[k] <= b.max_range_m &&
+    if (options_.first_echo_nearest && inside[k] && out.model_m[k] < nearest_m && is_audible(part) &&
+        out.model_m[k] >= b.min_range_m && out.model_m[k] <= b.max_range_m &&
         cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_inner_edge))
-      nearest_m = model_m[k];
+      nearest_m = out.model_m[k];
   }
-  for (int k = 0; k < parts; ++k) {
+  // The first echo comes off the nearest surface: not off a part behind one surely in the cone.
+  for (int k = 0; k < out.parts; ++k) out.may_ring[k] = inside[k] && !(out.model_m[k] > nearest_m + out.gate_m);
+  return out;
+}
+
+std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double range_m, const Eigen::Vector2d& xy,
+                                                            double heading, const HeadingAxes& axes,
+                                                            const AcousticCalibration& cal, double gate_m) const {
+  const EchoCandidates e = echo_candidates(ranger, range_m, xy, axes, gate_m, cal);
+  const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
+  double aspect = NAN;  // needed only once a part may ring the beam
+  std::optional<EchoAssociation> best;
+  double best_err = e.gate_m;
+  double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind
+  for (int k = 0; k < e.parts; ++k) {
+    if (!e.may_ring[k]) continue;
     const auto part = static_cast<HullPart>(k);
-    const double model = model_m[k];
-    // The first echo comes off the nearest surface: not off a part behind one surely in the cone.
-    if (!inside[k] || model > nearest_m + gate) continue;
     double& c = corr[is_body_part(part) ? 0 : 1];
     if (std::isnan(aspect)) aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), axes);
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
     const double corrected = range_m - c;
-    const double err = std::abs(corrected - model);
+    const double err = std::abs(corrected - e.model_m[k]);
     if (err <= best_err) {
       best_err = err;
-      best = EchoAssociation{part, model, corrected, sigma};
+      best = EchoAssociation{part, e.model_m[k], corrected, e.sigma_m};
     }
   }
   return best;
+}
+
+std::vector<EchoAssociation> AcousticEchoModel::associations(int ranger, double range_m, const Eigen::Vector2d& xy,
+                                                             double heading, const AcousticCalibration& cal,
+                                                             double gate_m) const {
+  const HeadingAxes axes = this->axes(heading);
+  const EchoCandidates e = echo_candidates(ranger, range_m, xy, axes, gate_m, cal);
+  const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
+  const double aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), axes);
+  std::vector<EchoAssociation> out;
+  for (int k = 0; k < e.parts; ++k) {
+    if (!e.may_ring[k]) continue;
+    const auto part = static_cast<HullPart>(k);
+    const double corrected = range_m - correction_m(ranger, part, aspect, xy, heading, cal);
+    if (std::abs(corrected - e.model_m[k]) <= e.gate_m) out.push_back(EchoAssociation{part, e.model_m[k], corrected, e.sigma_m});
+  }
+  return out;
 }
 
 bool AcousticEchoModel::audible_part_inside_cone(int ranger, const Eigen::Vector2d& xy, double heading) const {

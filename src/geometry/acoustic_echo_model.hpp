@@ -82,6 +82,10 @@ class AcousticEchoModel {
   /// The same with the heading's axes computed already (they must be those of `heading_rad`).
   std::optional<EchoAssociation> associate(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
                                            const HeadingAxes& axes, const AcousticCalibration& cal, double gate_m) const;
+  /// Every part within ranger i's cone that explains `range_m` within the gate (as associate()
+  /// gates it), in part order: the alternatives an echo's association has at that pose.
+  std::vector<EchoAssociation> associations(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
+                                            const AcousticCalibration& cal, double gate_m) const;
   /// The parts a beam that heard only the background must not have inside its cone: the body
   /// (hull, thrusters) and, with hull.model_posts and silent_cone_excludes_posts, the frame posts.
   const std::vector<HullPart>& audible_parts() const { return audible_parts_; }
@@ -97,6 +101,17 @@ class AcousticEchoModel {
   double part_range_m(int ranger, HullPart part, const Eigen::Vector2d& xy, double heading_rad) const;
 
  private:
+  /// What associate() and associations() share: each part's range from ranger i, and whether it
+  /// may ring the beam (inside the cone, and not behind an audible part surely inside it).
+  struct EchoCandidates {
+    int parts = 0;
+    double sigma_m = 0.0, gate_m = 0.0;
+    double model_m[kHullPartCount] = {};
+    bool may_ring[kHullPartCount] = {};
+  };
+  EchoCandidates echo_candidates(int ranger, double range_m, const Eigen::Vector2d& xy, const HeadingAxes& axes,
+                                 double gate_m, const AcousticCalibration& cal) const;
+
   AcousticTrilaterationOptions options_;
   std::vector<AcousticBeam> beams_;
   double target_z_m_ = 0.0;

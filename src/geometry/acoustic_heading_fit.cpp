@@ -212,8 +212,9 @@ namespace {
 // Local refinement from one start: solve, re-associate, until the association is stable. Each
 // solve is one small dense Levenberg-Marquardt problem (ceres::TinySolver, AutoDiff), kept inside
 // the pool.
+// With `held` (a ranger), refinement stops once that ranger's echo leaves the part `fit` gives it.
 HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
-                  const std::vector<EchoClass>& classes, HeadingFit fit) {
+                  const std::vector<EchoClass>& classes, HeadingFit fit, int held = -1) {
   const auto& o = model.options();
   const auto& pool = o.environment_map.pool;
   HeadingFit best = fit;  // the start itself competes
@@ -237,6 +238,10 @@ HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal
     std::vector<std::optional<EchoAssociation>> a;
     fit.score = score_pose(model, cal, ranges, classes, fit.xy, fit.heading_rad, &a, &fit.cone_violations);
     if (count_associated(a) < 2) break;
+    if (held >= 0) {
+      const auto& h = a[static_cast<std::size_t>(held)];
+      if (!h || h->part != fit.association[static_cast<std::size_t>(held)]->part) break;
+    }
     const bool stable = same_association(a, fit.association);
     fit.association = a;
     fit.target_echoes = count_associated(a);
@@ -387,6 +392,36 @@ HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibratio
   best.refined_starts = static_cast<int>(tried.size());
   if (best.solved && covariance) heading_fit_covariance(model, best);
   return best;
+}
+
+std::vector<HeadingFit> association_alternatives(const AcousticEchoModel& model, const AcousticCalibration& cal,
+                                                 const Eigen::VectorXd& ranges, const std::vector<EchoClass>& classes,
+                                                 const HeadingFit& fit) {
+  std::vector<HeadingFit> out;
+  const AssociationAlternatives which = model.options().association_alternatives;
+  if (!fit.solved || which == AssociationAlternatives::kNone) return out;
+  const double gate = model.options().association_gate_m;
+  for (std::size_t i = 0; i < fit.association.size(); ++i) {
+    if (!fit.association[i]) continue;
+    const int ri = static_cast<int>(i);
+    for (const EchoAssociation& a : model.associations(ri, ranges[ri], fit.xy, fit.heading_rad, cal, gate)) {
+      if (a.part == fit.association[i]->part) continue;
+      if (which == AssociationAlternatives::kBody && !(is_body_part(a.part) && is_body_part(fit.association[i]->part)))
+        continue;
+      HeadingFit start = fit;
+      start.association[i] = a;
+      start.score = std::numeric_limits<double>::infinity();  // the start does not compete: its pose is fit's
+      HeadingFit f = refine(model, cal, ranges, classes, start, ri);
+      // A distinct optimum: solved, the echo still off the other part, a pose of its own.
+      if (!f.solved || !std::isfinite(f.score) || !f.association[i] || f.association[i]->part != a.part) continue;
+      bool seen = (f.xy - fit.xy).norm() < 1e-3;
+      for (const HeadingFit& g : out) seen = seen || (f.xy - g.xy).norm() < 1e-3;
+      if (seen) continue;
+      f.refined_starts = 1;
+      out.push_back(std::move(f));
+    }
+  }
+  return out;
 }
 
 HeadingFit fit_heading(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,

@@ -75,6 +75,16 @@ RankedSeeds rank_seeds(const AcousticEchoModel& model, const AcousticCalibration
 HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
                         const std::vector<EchoClass>& classes, const RankedSeeds& ranked, bool covariance);
 
+/// The other local optima of one heading that differ from `fit` in which part one echo came
+/// off: for each echo that another part also explains within the gate at fit's pose, refined
+/// from there with that part (then re-associated until stable, as refine_seeds() does). Kept
+/// when the echo is still that part's at the result and the pose is a new one. Near the head one
+/// beam may hear the hull or a thruster a few centimetres apart; the two poses are both
+/// consistent with the pings, and a mixture over them says so.
+std::vector<HeadingFit> association_alternatives(const AcousticEchoModel& model, const AcousticCalibration& cal,
+                                                 const Eigen::VectorXd& ranges, const std::vector<EchoClass>& classes,
+                                                 const HeadingFit& fit);
+
 /// Fits the position for one heading from the best of `seeds`: the sweep is scored at the
 /// options' seed_coarse_step_deg, then at seed_step_deg around its best few bearings. Computes
 /// the covariance (closed form) when `covariance` is true.

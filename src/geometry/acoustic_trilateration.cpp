@@ -52,6 +52,27 @@ std::optional<HeadingMixture> mix_headings(const AcousticEchoModel& model, std::
   return m;
 }
 
+// The association alternatives of every fit within heading_prune_cost temperatures of the best
+// fit (the others carry no posterior weight), appended to `fits`. A heading's entry in
+// `heading_scores` (when given) becomes the best of its fits.
+void add_association_alternatives(const AcousticEchoModel& model, const AcousticCalibration& cal,
+                                  const Eigen::VectorXd& ranges, const std::vector<EchoClass>& classes,
+                                  double temperature, std::vector<HeadingFit>& fits, std::vector<double>* heading_scores) {
+  const auto& o = model.options();
+  double best = std::numeric_limits<double>::infinity();
+  for (const HeadingFit& f : fits) best = std::min(best, f.score);
+  const std::size_t n = fits.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(fits[k].score <= best + o.heading_prune_cost * temperature)) continue;
+    for (HeadingFit& a : association_alternatives(model, cal, ranges, classes, fits[k])) {
+      if (heading_scores)
+        for (std::size_t h = 0; h < o.heading_hypotheses_deg.size(); ++h)
+          if (o.heading_hypotheses_deg[h] * kDeg == a.heading_rad) (*heading_scores)[h] = std::min((*heading_scores)[h], a.score);
+      fits.push_back(std::move(a));
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Problem> AcousticNoiseOptions::validate() const {
@@ -273,6 +294,8 @@ Estimate AcousticTrilateration::solve(const Observation& obs, SolveTrace* trace)
       trace->heading_scores.push_back(pruned ? r.best_score() : f.solved ? f.score : std::numeric_limits<double>::infinity());
     if (f.solved) fits.push_back(std::move(f));
   }
+  if (options_.association_alternatives != AssociationAlternatives::kNone)
+    add_association_alternatives(model, cal, ranges, classes, temperature, fits, trace ? &trace->heading_scores : nullptr);
   if (fits.empty()) return Estimate::invalid("fewer than 2 echoes fit one leader pose");
   const auto best = std::min_element(fits.begin(), fits.end(), [](const auto& a, const auto& b) { return a.score < b.score; });
   if (trace) trace->target_echoes = best->target_echoes;

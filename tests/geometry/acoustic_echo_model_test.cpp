@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -152,6 +153,42 @@ TEST(AcousticEchoModel, APartInsideTheRangersBlankingDistanceDoesNotHideThePartB
   const auto a = model.associate(1, found->post_range_m, found->xy, found->heading_rad, cal, 0.03);
   ASSERT_TRUE(a.has_value());
   EXPECT_FALSE(is_body_part(a->part));
+}
+
+// associations() lists every part that may ring the beam and explains the echo within the gate;
+// associate() picks the nearest of them in corrected range, with the same numbers.
+TEST(AcousticEchoModel, AssociationsListEveryPartAssociatePicksFrom) {
+  const SensorRig rig = SensorRig::paper_default();
+  const AcousticTrilaterationOptions o;
+  const AcousticEchoModel model(rig, o, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(o, rig.rangers.size());
+  int several = 0, checked = 0;
+  for (double x = 0.7; x <= 1.3; x += 0.05)
+    for (double y = 0.65; y <= 1.2; y += 0.05)
+      for (double heading : {0.785398, 0.0, -0.785398})
+        for (int ranger = 0; ranger < 4; ++ranger) {
+          const Eigen::Vector2d xy(x, y);
+          const double range = model.part_range_m(ranger, HullPart::kHull, xy, heading) + 0.01;
+          const auto best = model.associate(ranger, range, xy, heading, cal, o.association_gate_m);
+          const auto all = model.associations(ranger, range, xy, heading, cal, o.association_gate_m);
+          ASSERT_EQ(best.has_value(), !all.empty());
+          if (!best) continue;
+          ++checked;
+          several += all.size() > 1 ? 1 : 0;
+          double nearest = std::numeric_limits<double>::infinity();
+          bool listed = false;
+          for (const EchoAssociation& a : all) {
+            const double err = std::abs(a.corrected_range_m - a.model_range_m);
+            EXPECT_LE(err, o.association_gate_m + o.association_gate_sigma * a.sigma_m);
+            nearest = std::min(nearest, err);
+            listed = listed || (a.part == best->part && a.model_range_m == best->model_range_m &&
+                                a.corrected_range_m == best->corrected_range_m && a.sigma_m == best->sigma_m);
+          }
+          EXPECT_TRUE(listed);
+          EXPECT_DOUBLE_EQ(std::abs(best->corrected_range_m - best->model_range_m), nearest);
+        }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(several, 10);
 }
 
 }  // namespace

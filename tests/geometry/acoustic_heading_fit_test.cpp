@@ -1,8 +1,10 @@
 // The acoustic estimator's search for one heading hypothesis (acoustic_heading_fit): its starting
-// points, here those where two beams' echoes come off the same frame post (post_seeds), on echoes
-// the estimator's own model predicts for a turned leader beside the head.
+// points, here those where two beams' echoes come off the same frame post (post_seeds), and the
+// other optima of an echo that two body parts explain (association_alternatives), on echoes the
+// estimator's own model predicts for a leader beside the head.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -81,6 +83,61 @@ TEST(AcousticHeadingFit, APostHeardByTwoBeamsSeedsTheTurnedLeaderBesideTheHead) 
   const HeadingFit fit = refine_seeds(on_model, cal, ranges, classes, on, false);
   ASSERT_TRUE(fit.solved);
   EXPECT_LT((fit.xy - truth).norm(), 1e-3) << fit.xy.transpose();
+}
+
+// Near the head a beam may hear the hull or a thruster within the gate of each other. Fitted on
+// the model's own echoes, the heading converges to the truth; its alternatives are the other
+// optima, each with that echo off the other body part, at a pose of its own and explaining the
+// echoes worse than the truth does.
+TEST(AcousticHeadingFit, AnEchoTwoBodyPartsExplainGivesAnOptimumForEach) {
+  const SensorRig rig = SensorRig::paper_default();
+  const AcousticTrilaterationOptions o;
+  ASSERT_EQ(o.association_alternatives, AssociationAlternatives::kBody);
+  const AcousticEchoModel model(rig, o, EnvironmentMap::from_pool({}));
+  AcousticTrilaterationOptions none_options;
+  none_options.association_alternatives = AssociationAlternatives::kNone;
+  const AcousticEchoModel none(rig, none_options, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(o, rig.rangers.size());
+  int cases = 0, with_alternatives = 0;
+  for (double x : {0.8, 0.9, 1.0, 1.1, 1.2})
+    for (double y : {0.7, 0.8, 0.9})
+      for (double heading : {45 * kDeg, 0.0, -45 * kDeg}) {
+        const Eigen::Vector2d truth(x, y);
+        int post_rangers = 0;
+        const Eigen::VectorXd ranges = model_echoes(model, truth, heading, post_rangers);
+        std::vector<EchoClass> classes;
+        ASSERT_FALSE(model.classify(RangeReadings{ranges, Eigen::VectorXd::Zero(ranges.size())}, classes));
+        if (std::count(classes.begin(), classes.end(), EchoClass::kCandidate) < 3) continue;
+        const HeadingFit fit = fit_heading(model, cal, ranges, classes, heading, seed_positions(model, ranges, classes), false);
+        if (!fit.solved || (fit.xy - truth).norm() > 1e-3) continue;
+        ++cases;
+        EXPECT_TRUE(association_alternatives(none, cal, ranges, classes, fit).empty());
+        const auto alternatives = association_alternatives(model, cal, ranges, classes, fit);
+        with_alternatives += alternatives.empty() ? 0 : 1;
+        for (const HeadingFit& a : alternatives) {
+          SCOPED_TRACE(::testing::Message() << "truth " << truth.transpose() << " heading " << heading / kDeg);
+          ASSERT_TRUE(a.solved);
+          EXPECT_DOUBLE_EQ(a.heading_rad, heading);
+          EXPECT_GT((a.xy - fit.xy).norm(), 1e-3);
+          EXPECT_GE(a.score, fit.score);
+          // One echo's body part differs; the association is the one score_pose gives at its pose.
+          int changed = 0;
+          for (std::size_t i = 0; i < a.association.size(); ++i)
+            if (a.association[i] && fit.association[i] && a.association[i]->part != fit.association[i]->part) {
+              EXPECT_TRUE(is_body_part(a.association[i]->part) && is_body_part(fit.association[i]->part));
+              ++changed;
+            }
+          EXPECT_GE(changed, 1);
+          std::vector<std::optional<EchoAssociation>> again;
+          EXPECT_DOUBLE_EQ(score_pose(model, cal, ranges, classes, a.xy, heading, &again), a.score);
+          for (std::size_t i = 0; i < again.size(); ++i) {
+            ASSERT_EQ(again[i].has_value(), a.association[i].has_value());
+            if (again[i]) EXPECT_EQ(again[i]->part, a.association[i]->part);
+          }
+        }
+      }
+  EXPECT_GE(cases, 10);
+  EXPECT_GE(with_alternatives, 5);
 }
 
 }  // namespace

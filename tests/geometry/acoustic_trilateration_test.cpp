@@ -148,10 +148,13 @@ TEST(AcousticTrilateration, WherePairwiseSeedsExplainEveryEchoTheSweepIsSkippedA
     const Estimate e = fast.estimate(obs), f = full.estimate(obs);
     ASSERT_TRUE(e.valid && f.valid) << truth.transpose();
     // Laterally the flat disc's pose lies in a shallow valley (the rangers are 18 cm apart), and
-    // the two searches may stop at different points of it: the skipping estimate must be as near
-    // and as honest as the full one, and inside the full one's 99.9 % ellipse.
+    // the two searches may stop at different points of it (the association alternatives mix
+    // poses along it too: at 2.9 m the lateral SD is over 20 cm): the skipping estimate must be
+    // as near in range, as near overall within a centimetre, and as honest as the full one, and
+    // inside the full one's 99.9 % ellipse.
     const Eigen::Vector2d err = e.position_world_m - truth, diff = e.position_world_m - f.position_world_m;
-    EXPECT_LT(err.norm(), 0.04) << truth.transpose();
+    EXPECT_LT(std::abs(err.y()), 0.04) << truth.transpose();
+    EXPECT_LT(err.norm(), (f.position_world_m - truth).norm() + 0.01) << truth.transpose();
     EXPECT_LT(err.dot(e.covariance_m2.inverse() * err), 13.8) << truth.transpose();
     EXPECT_LT(diff.dot(f.covariance_m2.inverse() * diff), 13.8) << truth.transpose();
   }

@@ -103,6 +103,13 @@ struct AcousticCalibration {
 /// Robust loss of the range residuals (in units of sigma).
 enum class AcousticLoss { kCauchy, kHuber, kNone };
 
+/// Which association alternatives a fit's heading also refines (association_alternatives).
+enum class AssociationAlternatives {
+  kNone,  ///< only the association the fit converged to
+  kBody,  ///< an echo off one body part (hull, thrusters) that another body part also explains
+  kAll    ///< any part, the frame posts included
+};
+
 /// Options of the `acoustic_trilateration` estimator.
 struct AcousticTrilaterationOptions {
   LeaderHullOptions hull;
@@ -155,6 +162,15 @@ struct AcousticTrilaterationOptions {
   /// association gate behind an audible part inside the cone by more than cone_margin_deg and
   /// within the ranger's range limits (a part inside its blanking distance is not heard).
   bool first_echo_nearest = true;
+  /// Each fit within heading_prune_cost temperatures of the best also refines its association
+  /// alternatives: where another part explains an echo within the gate at the fit's pose, the
+  /// pose with the echo off that part (association_alternatives()). The optima enter the
+  /// posterior mixture together, weighted by their scores as the heading hypotheses are. Near the
+  /// head one beam may hear the hull or a thruster, a few centimetres apart in range and
+  /// centimetres apart in the pose they imply; the first association found is then confidently
+  /// wrong. body: alternatives among the hull and thrusters (measured: as accurate as all, with
+  /// 30 % fewer refinements); all: the frame posts too; none: the converged association only.
+  AssociationAlternatives association_alternatives = AssociationAlternatives::kBody;
   /// A heading skips the bearing sweep when one of the range circles' pairwise intersections,
   /// after its radial step, explains every candidate echo, three or more, at a score below this
   /// (5: half an unexplained echo's cost). The sweep finds the bearing where the circles do not
@@ -225,6 +241,9 @@ struct AcousticTrilaterationOptions {
       "with hull.model_posts: also seed where two beams' echoes come off the same frame post");
     v("first_echo_nearest", first_echo_nearest,
       "an echo is not matched to a part behind an audible part surely inside the cone (the first echo)");
+    v("association_alternatives", association_alternatives,
+      "none, body or all: also refine the pose with an echo off another part that explains it within the gate, "
+      "and mix the optima");
     v("sweep_skip_score", sweep_skip_score,
       "a heading skips the bearing sweep when a pairwise range-circle seed explains every candidate echo below this score; 0: always sweep");
     v("start_skip_score", start_skip_score,
@@ -288,6 +307,14 @@ struct EnumNames<geometry::AcousticLoss> {
   static std::vector<std::pair<geometry::AcousticLoss, const char*>> items() {
     return {{geometry::AcousticLoss::kCauchy, "cauchy"}, {geometry::AcousticLoss::kHuber, "huber"},
             {geometry::AcousticLoss::kNone, "none"}};
+  }
+};
+template <>
+struct EnumNames<geometry::AssociationAlternatives> {
+  static std::vector<std::pair<geometry::AssociationAlternatives, const char*>> items() {
+    return {{geometry::AssociationAlternatives::kNone, "none"},
+            {geometry::AssociationAlternatives::kBody, "body"},
+            {geometry::AssociationAlternatives::kAll, "all"}};
   }
 };
 }  // namespace trifuse::config
