@@ -26,8 +26,9 @@ Direction direction_of_heading(double heading_rad) {
   return Direction::kStraight;
 }
 
-// The heading hypotheses' posterior (uniform prior, scores over `temperature`; weights below
-// 1e-4 dropped) and the position mixture's mean and covariance, before the calibrated scale.
+// The posterior over the fits, the heading hypotheses' and their association alternatives'
+// (uniform prior, scores over `temperature`; weights below 1e-4 dropped), and the position
+// mixture's mean and covariance, before the calibrated scale.
 struct HeadingMixture {
   std::vector<double> weight;  ///< per fit
   Eigen::Vector2d mean_m = Eigen::Vector2d::Zero();
@@ -65,9 +66,11 @@ void add_association_alternatives(const AcousticEchoModel& model, const Acoustic
   for (std::size_t k = 0; k < n; ++k) {
     if (!(fits[k].score <= best + o.heading_prune_cost * temperature)) continue;
     for (HeadingFit& a : association_alternatives(model, cal, ranges, classes, fits[k])) {
-      if (heading_scores)
-        for (std::size_t h = 0; h < o.heading_hypotheses_deg.size(); ++h)
-          if (o.heading_hypotheses_deg[h] * kDeg == a.heading_rad) (*heading_scores)[h] = std::min((*heading_scores)[h], a.score);
+      const int h = model.heading_index(a.heading_rad);
+      if (heading_scores && h >= 0) {
+        double& s = (*heading_scores)[static_cast<std::size_t>(h)];
+        s = std::min(s, a.score);
+      }
       fits.push_back(std::move(a));
     }
   }
