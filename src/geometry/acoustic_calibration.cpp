@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <tuple>
 
@@ -185,6 +186,41 @@ AcousticCalibration calibrate_echoes(const AcousticEchoModel& model, const Label
 double coverage_scale(std::vector<double> d2) {
   if (d2.size() < 20) return 1.0;
   return std::clamp(scale_to_cover(std::move(d2)), 0.2, 50.0);
+}
+
+namespace {
+
+// Mahalanobis^2 of e against s W + B (infinity when that is not positive definite).
+double mixture_d2(const MixtureError& e, double s) {
+  const Eigen::Matrix2d c = s * e.within_m2 + e.between_m2;
+  const double det = c.determinant();
+  if (!(det > 0) || !(c(0, 0) > 0)) return std::numeric_limits<double>::infinity();
+  return e.error_m.dot(c.inverse() * e.error_m);
+}
+
+// The smallest s in [lo, hi] (log bisection) whose ellipse holds the error; hi when none does.
+double holding_scale(const MixtureError& e, double lo, double hi) {
+  if (inside_95_ellipse(mixture_d2(e, lo))) return lo;
+  if (!inside_95_ellipse(mixture_d2(e, hi))) return hi;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = std::sqrt(lo * hi);
+    (inside_95_ellipse(mixture_d2(e, mid)) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+}  // namespace
+
+double mixture_coverage_scale(const std::vector<MixtureError>& errors) {
+  if (errors.size() < 20) return 1.0;
+  // Each error's own scale, found within the clamp (beyond it the clamp decides anyway); the
+  // nearest-rank quantile of them is the share's scale, since each error's Mahalanobis^2 falls
+  // monotonically as s grows.
+  std::vector<double> s;
+  s.reserve(errors.size());
+  // scale_to_cover of s_i * chi2 is the nearest-rank quantile of the s_i.
+  for (const MixtureError& e : errors) s.push_back(holding_scale(e, 0.2, 50.0) * kChi2TwoDof95);
+  return std::clamp(scale_to_cover(std::move(s)), 0.2, 50.0);
 }
 
 }  // namespace trifuse::geometry

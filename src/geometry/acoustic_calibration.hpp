@@ -17,4 +17,19 @@ AcousticCalibration calibrate_echoes(const AcousticEchoModel& model, const Label
 /// (scale_to_cover, clamped to [0.2, 50]); 1 when there are fewer than 20 values.
 double coverage_scale(std::vector<double> d2);
 
+/// One training estimate's error against its covariance s * within + between: the fits' own
+/// covariances, which the factor s scales, and the spread between the mixture's optima, which
+/// it does not.
+struct MixtureError {
+  Eigen::Vector2d error_m = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d within_m2 = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d between_m2 = Eigen::Matrix2d::Zero();
+};
+
+/// The factor s that puts 95 % of the errors inside the 95 % ellipse of s * within + between:
+/// for each error the smallest s that holds it (bisection: its Mahalanobis^2 falls as s grows),
+/// then their nearest-rank 95 % quantile, as scale_to_cover takes it. With no spread it is
+/// coverage_scale of the errors against `within`. Clamped to [0.2, 50]; 1 with fewer than 20.
+double mixture_coverage_scale(const std::vector<MixtureError>& errors);
+
 }  // namespace trifuse::geometry

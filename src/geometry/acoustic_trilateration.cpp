@@ -32,7 +32,9 @@ Direction direction_of_heading(double heading_rad) {
 struct HeadingMixture {
   std::vector<double> weight;  ///< per fit
   Eigen::Vector2d mean_m = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();  ///< within + between
+  Eigen::Matrix2d within_m2 = Eigen::Matrix2d::Zero();      ///< the fits' own covariances, weighted
+  Eigen::Matrix2d between_m2 = Eigen::Matrix2d::Zero();     ///< the spread of the fits' positions
 };
 
 // Computes the covariance of each fit that carries weight; none when one is rank-deficient.
@@ -50,6 +52,9 @@ std::optional<HeadingMixture> mix_headings(const AcousticEchoModel& model, std::
   }
   moment_match(fits.size(), m.weight.data(), [&](std::size_t k) { return fits[k].xy; },
                [&](std::size_t k) { return fits[k].covariance_m2; }, m.mean_m, m.covariance_m2);
+  for (std::size_t k = 0; k < fits.size(); ++k)
+    if (m.weight[k] > 0) m.within_m2 += m.weight[k] * fits[k].covariance_m2;
+  m.between_m2 = m.covariance_m2 - m.within_m2;
   return m;
 }
 
@@ -212,6 +217,8 @@ struct AcousticTrilateration::SolveTrace {
   /// Per heading hypothesis (options' order): the refined fit's score, a pruned heading's best
   /// seed score (a bound from above), or infinity when it explained fewer than 2 echoes.
   std::vector<double> heading_scores;
+  /// The valid estimate's covariance before the calibrated scale: the fits' own and the spread.
+  Eigen::Matrix2d within_m2 = Eigen::Matrix2d::Zero(), between_m2 = Eigen::Matrix2d::Zero();
 };
 
 AcousticTrilateration::AcousticTrilateration(std::string name, const SensorRig& rig, AcousticTrilaterationOptions options)
@@ -309,8 +316,11 @@ Estimate AcousticTrilateration::solve(const Observation& obs, SolveTrace* trace)
   if (!mixture) return Estimate::invalid("the fit's covariance is rank-deficient");
   const std::vector<double>& w = mixture->weight;
   const Eigen::Vector2d& mean = mixture->mean_m;
-  Eigen::Matrix2d cov = mixture->covariance_m2;
-  cov *= best->target_echoes >= 3 ? cal.covariance_scale[range_band(range_of(mean))] : cal.covariance_scale_two_beams;
+  const double scale =
+      best->target_echoes >= 3 ? cal.covariance_scale[range_band(range_of(mean))] : cal.covariance_scale_two_beams;
+  if (trace) trace->within_m2 = mixture->within_m2, trace->between_m2 = mixture->between_m2;
+  Eigen::Matrix2d cov = options_.covariance_scale_spread ? Eigen::Matrix2d(scale * mixture->covariance_m2)
+                                                         : Eigen::Matrix2d(scale * mixture->within_m2 + mixture->between_m2);
   cov = 0.5 * (cov + cov.transpose());
   if (!cov.allFinite() || cov.determinant() <= 0 || cov(0, 0) <= 0)
     return Estimate::invalid("the fit's covariance is not positive definite");
@@ -385,20 +395,23 @@ void AcousticTrilateration::calibrate_heading_temperature(const LabelledSource& 
 
 void AcousticTrilateration::calibrate_covariance(const LabelledSource& train, State& state) const {
   // Squared Mahalanobis errors of the unscaled covariance on the training split.
+  // Each valid training estimate's error against its unscaled covariance (the scales are 1 here).
   const std::size_t bands = state.calibration.covariance_scale.size();
-  std::vector<std::vector<double>> d3(bands);
-  std::vector<double> d2;
+  std::vector<std::vector<MixtureError>> three(bands);
+  std::vector<MixtureError> two;
   train.for_each([&](const Observation& obs, const GroundTruth& truth) {
     if (!obs.ranges) return;
     SolveTrace trace;
     const Estimate e = solve_training_frame([&] { return solve(obs, &trace); });
     if (!e.valid) return;
-    const Eigen::Vector2d err = e.position_world_m - Eigen::Vector2d(truth.x_m, truth.y_m);
-    const double m2 = err.dot(e.covariance_m2.inverse() * err);
-    (trace.target_echoes >= 3 ? d3[range_band(range_of(e.position_world_m))] : d2).push_back(m2);
+    MixtureError m;
+    m.error_m = e.position_world_m - Eigen::Vector2d(truth.x_m, truth.y_m);
+    m.within_m2 = options_.covariance_scale_spread ? e.covariance_m2 : trace.within_m2;
+    m.between_m2 = options_.covariance_scale_spread ? Eigen::Matrix2d::Zero() : trace.between_m2;
+    (trace.target_echoes >= 3 ? three[range_band(range_of(e.position_world_m))] : two).push_back(m);
   });
-  for (std::size_t k = 0; k < bands; ++k) state.calibration.covariance_scale[k] = coverage_scale(d3[k]);
-  state.calibration.covariance_scale_two_beams = coverage_scale(d2);
+  for (std::size_t k = 0; k < bands; ++k) state.calibration.covariance_scale[k] = mixture_coverage_scale(three[k]);
+  state.calibration.covariance_scale_two_beams = mixture_coverage_scale(two);
 }
 
 void register_acoustic_trilateration(EstimatorRegistry& registry) {

@@ -136,6 +136,12 @@ struct AcousticTrilaterationOptions {
   double calibration_gate_m = 0.03;     ///< training echoes this close to the truth's model are the leader's
   int aspect_bins = 9;                  ///< bins of the aspect-dependent echo offset over 0..90 deg
   bool calibrate_covariance = true;     ///< fit() scales the covariance so the training coverage is 95 %
+  /// What the calibrated covariance scale multiplies. true (the default): the whole mixture
+  /// covariance. false: the fits' own covariances only, the spread between the mixture's optima
+  /// (headings, association alternatives), whose weights are calibrated already, added as it
+  /// is. Measured on the quick profile (docs/estimators.md): false lifts unseen y 0.7's
+  /// coverage95 from 0.850 to 0.883 but drops unseen two-beam coverage95 from 0.900 to 0.795.
+  bool covariance_scale_spread = true;
   std::vector<double> covariance_range_edges_m = {1.0, 2.0};  ///< range bands of the covariance calibration
   double local_offset_bandwidth_m = 0.1;  ///< kernel width of the local echo offsets (0: none)
   double local_offset_prior_weight = 0.2; ///< kernel weight of "no local offset" (shrinks sparse estimates)
@@ -224,6 +230,8 @@ struct AcousticTrilaterationOptions {
     v("calibration_gate_m", calibration_gate_m, "training echoes within this of the truth's model are used [m]");
     v("aspect_bins", aspect_bins, "bins of the aspect-dependent echo offset over 0..90 deg");
     v("calibrate_covariance", calibrate_covariance, "fit() scales the covariance to 95 % training coverage");
+    v("covariance_scale_spread", covariance_scale_spread,
+      "the calibrated scale multiplies the mixture's spread too (true) or the fits' own covariances only (false)");
     v("covariance_range_edges_m", covariance_range_edges_m, "edges of the range bands calibrated apart [m]");
     v("local_offset_bandwidth_m", local_offset_bandwidth_m, "kernel width of the calibrated local echo offsets, 0: none [m]");
     v("local_offset_prior_weight", local_offset_prior_weight, "kernel weight of a zero local offset");
