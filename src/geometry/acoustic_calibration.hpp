@@ -1,6 +1,7 @@
 // Calibration of the acoustic estimator on labelled training data: per-ranger biases and the
 // aspect-dependent offset of the body echo, the post echo's bias, and the range-noise model with
-// its model-error term, all measured against the truth's pose through the estimator's own model.
+// its model-error term, all measured against the truth's pose through the estimator's own model;
+// and the covariance scales that put 95 % of the training errors inside their ellipses.
 #pragma once
 
 #include "acoustic_echo_model.hpp"

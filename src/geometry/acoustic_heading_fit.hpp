@@ -1,6 +1,8 @@
 // One heading hypothesis of the acoustic estimator: associate the candidate echoes with the
 // leader's parts, solve the robust least squares over the position in Ceres, re-associate until
-// stable, and score the result (robust cost, unexplained echoes, cone violations).
+// stable, and score the result (robust cost, unexplained echoes, cone violations); and the
+// other optima of the same heading where an echo came off another part (association
+// alternatives).
 #pragma once
 
 #include <optional>
