@@ -198,8 +198,10 @@ double mixture_d2(const MixtureError& e, double s) {
   return e.error_m.dot(c.inverse() * e.error_m);
 }
 
-// The smallest s in [lo, hi] (log bisection) whose ellipse holds the error; hi when none does.
+// The smallest s in [lo, hi] whose ellipse holds the error; hi when none does. Without spread
+// d2(s) = d2(1) / s, in closed form; with it by log bisection.
 double holding_scale(const MixtureError& e, double lo, double hi) {
+  if (e.between_m2.isZero(0.0)) return std::clamp(mixture_d2(e, 1.0) / kChi2TwoDof95, lo, hi);
   if (inside_95_ellipse(mixture_d2(e, lo))) return lo;
   if (!inside_95_ellipse(mixture_d2(e, hi))) return hi;
   for (int k = 0; k < 60; ++k) {

@@ -253,11 +253,14 @@ std::vector<EchoAssociation> AcousticEchoModel::associations(int ranger, double 
   const EchoCandidates e = echo_candidates(ranger, range_m, xy, axes, gate_m, cal);
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
   const double aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), axes);
+  double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind, as in associate()
   std::vector<EchoAssociation> out;
   for (int k = 0; k < e.parts; ++k) {
     if (!e.may_ring[k]) continue;
     const auto part = static_cast<HullPart>(k);
-    const double corrected = range_m - correction_m(ranger, part, aspect, xy, heading, cal);
+    double& c = corr[is_body_part(part) ? 0 : 1];
+    if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
+    const double corrected = range_m - c;
     if (std::abs(corrected - e.model_m[k]) <= e.gate_m) out.push_back(EchoAssociation{part, e.model_m[k], corrected, e.sigma_m});
   }
   return out;

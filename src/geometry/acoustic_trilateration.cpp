@@ -394,7 +394,6 @@ void AcousticTrilateration::calibrate_heading_temperature(const LabelledSource& 
 }
 
 void AcousticTrilateration::calibrate_covariance(const LabelledSource& train, State& state) const {
-  // Squared Mahalanobis errors of the unscaled covariance on the training split.
   // Each valid training estimate's error against its unscaled covariance (the scales are 1 here).
   const std::size_t bands = state.calibration.covariance_scale.size();
   std::vector<std::vector<MixtureError>> three(bands);
