@@ -7,7 +7,8 @@
 // - BM_EstimateFittedFrames: the estimator fitted on every other frame of a simulated dataset
 //   (its local echo offsets, temperatures and scales in use), timed over the other frames in turn,
 //   as a vehicle runs it; BM_EstimateFittedFramesNoAlternatives the same without the association
-//   alternatives (their cost, as a ratio in one run). The dataset is a small simulation (3 x 2
+//   alternatives, BM_EstimateFittedFramesNoBodyPostSearch without the body-post seeds and the
+//   alternatives beside the cones (their costs, as ratios in one run). The dataset is a small simulation (3 x 2
 //   locations, L/S/R, 8 frames a case), or TRIFUSE_BENCH_DATASET=DIR, e.g. a cached quick
 //   dataset under out/cache.
 #include <benchmark/benchmark.h>
@@ -168,9 +169,19 @@ void BM_EstimateFittedFramesNoAlternatives(benchmark::State& s) {
   fitted_frames(s, o);
 }
 
+// The same without the body-post seeds and the alternatives beside the cones
+// (mixed_post_seeds: false, alternative_cone_slack_deg: 0): their cost, as a ratio in one run.
+void BM_EstimateFittedFramesNoBodyPostSearch(benchmark::State& s) {
+  AcousticTrilaterationOptions o;
+  o.mixed_post_seeds = false;
+  o.alternative_cone_slack_deg = 0.0;
+  fitted_frames(s, o);
+}
+
 }  // namespace
 
 BENCHMARK(BM_EstimateFittedFrames)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EstimateFittedFramesNoBodyPostSearch)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateFittedFramesNoAlternatives)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateNear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EstimateFar)->Unit(benchmark::kMicrosecond);

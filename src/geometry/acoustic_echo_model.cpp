@@ -196,7 +196,8 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
 
 AcousticEchoModel::EchoCandidates AcousticEchoModel::echo_candidates(int ranger, double range_m, const Eigen::Vector2d& xy,
                                                                      const HeadingAxes& axes, double gate_m,
-                                                                     const AcousticCalibration& cal) const {
+                                                                     const AcousticCalibration& cal,
+                                                                     double cos_outer_edge) const {
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
   EchoCandidates out;
   out.sigma_m = sigma_m(range_m, cal);
@@ -209,7 +210,7 @@ AcousticEchoModel::EchoCandidates AcousticEchoModel::echo_candidates(int ranger,
     double q[3];
     out.model_m[k] = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     const Eigen::Vector3d nearest(q[0], q[1], q[2]);
-    inside[k] = cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_outer_edge);
+    inside[k] = cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, cos_outer_edge);
     // A blocker must be one the ranger can hear: audible, surely inside, within its range limits.
     if (options_.first_echo_nearest && inside[k] && out.model_m[k] < nearest_m && is_audible(part) &&
         out.model_m[k] >= b.min_range_m && out.model_m[k] <= b.max_range_m &&
@@ -224,8 +225,8 @@ AcousticEchoModel::EchoCandidates AcousticEchoModel::echo_candidates(int ranger,
 std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double range_m, const Eigen::Vector2d& xy,
                                                             double heading, const HeadingAxes& axes,
                                                             const AcousticCalibration& cal, double gate_m) const {
-  const EchoCandidates e = echo_candidates(ranger, range_m, xy, axes, gate_m, cal);
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
+  const EchoCandidates e = echo_candidates(ranger, range_m, xy, axes, gate_m, cal, b.cos_outer_edge);
   double aspect = NAN;  // needed only once a part may ring the beam
   std::optional<EchoAssociation> best;
   double best_err = e.gate_m;
@@ -248,16 +249,24 @@ std::optional<EchoAssociation> AcousticEchoModel::associate(int ranger, double r
 
 std::vector<EchoAssociation> AcousticEchoModel::associations(int ranger, double range_m, const Eigen::Vector2d& xy,
                                                              double heading, const AcousticCalibration& cal,
-                                                             double gate_m) const {
+                                                             double gate_m, double cone_slack_rad) const {
   const HeadingAxes axes = this->axes(heading);
-  const EchoCandidates e = echo_candidates(ranger, range_m, xy, axes, gate_m, cal);
   const AcousticBeam& b = beams_[static_cast<std::size_t>(ranger)];
+  const double edge = cone_slack_rad > 0 ? std::cos(b.half_angle_rad + options_.cone_margin_deg * kDeg + cone_slack_rad)
+                                         : b.cos_outer_edge;
+  const EchoCandidates e = echo_candidates(ranger, range_m, xy, axes, gate_m, cal, edge);
   const double aspect = aspect_rad(b.origin_world_m, xy.x(), xy.y(), axes);
   double corr[2] = {NAN, NAN};  // body, post: the same for every part of a kind, as in associate()
   std::vector<EchoAssociation> out;
   for (int k = 0; k < e.parts; ++k) {
     if (!e.may_ring[k]) continue;
     const auto part = static_cast<HullPart>(k);
+    if (cone_slack_rad > 0) {  // only the parts beside the cone
+      double q[3];
+      hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
+      if (cos_off_axis_exceeds(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2]), b.cos_outer_edge))
+        continue;
+    }
     double& c = corr[is_body_part(part) ? 0 : 1];
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
     const double corrected = range_m - c;

@@ -83,9 +83,12 @@ class AcousticEchoModel {
   std::optional<EchoAssociation> associate(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
                                            const HeadingAxes& axes, const AcousticCalibration& cal, double gate_m) const;
   /// Every part within ranger i's cone that explains `range_m` within the gate (as associate()
-  /// gates it), in part order: the alternatives an echo's association has at that pose.
+  /// gates it), in part order: the alternatives an echo's association has at that pose. With
+  /// `cone_slack_rad` > 0, instead the parts that would explain it were the cone wider by that
+  /// much: outside the cone (beyond the margin), within the slack.
   std::vector<EchoAssociation> associations(int ranger, double range_m, const Eigen::Vector2d& xy, double heading_rad,
-                                            const AcousticCalibration& cal, double gate_m) const;
+                                            const AcousticCalibration& cal, double gate_m,
+                                            double cone_slack_rad = 0.0) const;
   /// The parts a beam that heard only the background must not have inside its cone: the body
   /// (hull, thrusters) and, with hull.model_posts and silent_cone_excludes_posts, the frame posts.
   const std::vector<HullPart>& audible_parts() const { return audible_parts_; }
@@ -110,7 +113,7 @@ class AcousticEchoModel {
     bool may_ring[kHullPartCount] = {};
   };
   EchoCandidates echo_candidates(int ranger, double range_m, const Eigen::Vector2d& xy, const HeadingAxes& axes,
-                                 double gate_m, const AcousticCalibration& cal) const;
+                                 double gate_m, const AcousticCalibration& cal, double cos_outer_edge) const;
 
   AcousticTrilaterationOptions options_;
   std::vector<AcousticBeam> beams_;

@@ -17,8 +17,11 @@ namespace {
 // The residuals of one heading hypothesis with its current association: the associated echoes'
 // ranges, each associated part inside its beam's cone, the body outside the cones of the beams
 // that heard only the background.
+// With `inner` (a ranger), that ranger's part must come inside the cone's nominal edge, not
+// only within the margin beyond it: a part pulled in from beside the cone then ends inside the
+// association's edge, not on it.
 HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFit& fit,
-                                 const std::vector<EchoClass>* classes) {
+                                 const std::vector<EchoClass>* classes, int inner = -1) {
   const auto& o = model.options();
   HeadingResiduals h;
   h.loss = RobustLoss{o.loss, o.loss_scale_sigma};
@@ -48,7 +51,7 @@ HeadingResiduals build_residuals(const AcousticEchoModel& model, const HeadingFi
     c.heading_rad = fit.heading_rad;
     if (fit.association[i]) {
       c.part = fit.association[i]->part;
-      c.set_edge(b.half_angle_rad + margin);
+      c.set_edge(b.half_angle_rad + (static_cast<int>(i) == inner ? 0.0 : margin));
       c.inside = true;
       h.cones.push_back(c);
       h.cone_range.push_back(range_index++);
@@ -80,11 +83,10 @@ int count_associated(const std::vector<std::optional<EchoAssociation>>& a) {
   return n;
 }
 
-// The forward intersection of the horizontal circles of radius ri about ci and rj about cj (the
-// side the two beams look to), if they meet.
-std::optional<Eigen::Vector2d> forward_intersection(const AcousticBeam& bi, const AcousticBeam& bj, double ri,
-                                                    double rj) {
-  const Eigen::Vector2d ci = bi.origin_world_m.head<2>(), cj = bj.origin_world_m.head<2>();
+// The intersection of the horizontal circles of radius ri about ci and rj about cj on the side
+// `fwd` points to, if they meet.
+std::optional<Eigen::Vector2d> circle_intersection(const Eigen::Vector2d& ci, const Eigen::Vector2d& cj, double ri,
+                                                   double rj, const Eigen::Vector2d& fwd) {
   const double d = (cj - ci).norm();
   if (d < 1e-6) return std::nullopt;
   const double a = (ri * ri - rj * rj + d * d) / (2 * d);
@@ -93,8 +95,15 @@ std::optional<Eigen::Vector2d> forward_intersection(const AcousticBeam& bi, cons
   const Eigen::Vector2d e = (cj - ci) / d, n(-e.y(), e.x());
   const Eigen::Vector2d m = ci + a * e;
   const double h = std::sqrt(h2);
-  const Eigen::Vector2d fwd = (bi.axis_world + bj.axis_world).head<2>();
   return n.dot(fwd) >= 0 ? Eigen::Vector2d(m + h * n) : Eigen::Vector2d(m - h * n);
+}
+
+// The forward intersection of the horizontal circles of radius ri about ranger i and rj about
+// ranger j (the side the two beams look to), if they meet.
+std::optional<Eigen::Vector2d> forward_intersection(const AcousticBeam& bi, const AcousticBeam& bj, double ri,
+                                                    double rj) {
+  return circle_intersection(bi.origin_world_m.head<2>(), bj.origin_world_m.head<2>(), ri, rj,
+                             (bi.axis_world + bj.axis_world).head<2>());
 }
 
 }  // namespace
@@ -141,6 +150,8 @@ SeedPositions seed_positions(const AcousticEchoModel& model, const Eigen::Vector
   const auto& o = model.options();
   const bool posts = o.hull.model_posts && o.post_seeds;
   const double post_radius = 0.5 * o.hull.post_diameter_m;
+  for (std::size_t i : cand)
+    out.circles.push_back({i, rh[i], ranges[static_cast<Eigen::Index>(i)] + post_radius});
   for (std::size_t p = 0; p < cand.size(); ++p)
     for (std::size_t q = p + 1; q < cand.size(); ++q) {
       const auto& bi = model.beams()[cand[p]];
@@ -212,9 +223,10 @@ namespace {
 // Local refinement from one start: solve, re-associate, until the association is stable. Each
 // solve is one small dense Levenberg-Marquardt problem (ceres::TinySolver, AutoDiff), kept inside
 // the pool.
-// With `held` (a ranger), refinement stops once that ranger's echo leaves the part `fit` gives it.
+// With `held` (a ranger), refinement stops once that ranger's echo leaves the part `fit` gives it;
+// with `pull_in` as well, that part is drawn inside the cone's nominal edge (build_residuals).
 HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal, const Eigen::VectorXd& ranges,
-                  const std::vector<EchoClass>& classes, HeadingFit fit, int held = -1) {
+                  const std::vector<EchoClass>& classes, HeadingFit fit, int held = -1, bool pull_in = false) {
   const auto& o = model.options();
   const auto& pool = o.environment_map.pool;
   HeadingFit best = fit;  // the start itself competes
@@ -223,7 +235,7 @@ HeadingFit refine(const AcousticEchoModel& model, const AcousticCalibration& cal
   if (!best.solved) best.score = std::numeric_limits<double>::infinity();
   for (int round = 0; round < 4; ++round) {
     using Function = ceres::TinySolverAutoDiffFunction<HeadingResiduals, Eigen::Dynamic, 2>;
-    const HeadingResiduals residuals = build_residuals(model, fit, &classes);
+    const HeadingResiduals residuals = build_residuals(model, fit, &classes, pull_in ? held : -1);
     Function f(residuals);
     ceres::TinySolver<Function> solver;
     solver.options.max_num_iterations = o.max_iterations;
@@ -305,6 +317,50 @@ bool pairs_pin_the_pose(const AcousticEchoModel& model, const std::vector<EchoCl
                      [&](const auto& p) { return pins_the_pose(classes, p.second, skip); });
 }
 
+// The reference point of a leader at `heading` whose post's axis lies on circle `post_m` about
+// ranger j and whose hull's nearest surface lies `range_m` from ranger i: on i's circle and on
+// j's post circle moved back by the post's offset at this heading. The hull's circle starts with
+// the seeds' typical echo offset and is corrected twice by what the hull's nearest surface at
+// the intersection leaves of the echo. Empty when the circles do not meet.
+std::optional<Eigen::Vector2d> body_post_point(const AcousticEchoModel& model, std::size_t i, std::size_t j,
+                                               double body_m, double range_m, double post_m, HullPart post,
+                                               double heading, const HeadingAxes& axes) {
+  const AcousticBeam& bi = model.beams()[i];
+  const AcousticBeam& bj = model.beams()[j];
+  const Eigen::Vector2d ci = bi.origin_world_m.head<2>(), fwd = (bi.axis_world + bj.axis_world).head<2>();
+  const Eigen::Vector2d cj = SeedPositions::behind_post(model.options().hull, post, bj.origin_world_m.head<2>(), axes);
+  auto x = circle_intersection(ci, cj, body_m, post_m, fwd);
+  for (int pass = 0; pass < 2 && x; ++pass) {
+    const double hull_m = model.part_range_m(static_cast<int>(i), HullPart::kHull, *x, heading);
+    x = circle_intersection(ci, cj, (*x - ci).norm() + range_m - hull_m, post_m, fwd);
+  }
+  return x;
+}
+
+// The mixed body-post seeds of one heading (mixed_post_seeds): for every ordered pair of
+// hearing beams (i the body's, j a post's) and either post, the body_post_point, kept when the
+// post lies inside beam j's cone there.
+std::vector<Eigen::Vector2d> mixed_post_points(const AcousticEchoModel& model, const AcousticCalibration& cal,
+                                               const Eigen::VectorXd& ranges, double heading, const SeedPositions& seeds) {
+  std::vector<Eigen::Vector2d> out;
+  const HeadingAxes axes = model.axes(heading);
+  for (const auto& ci : seeds.circles)
+    for (const auto& cj : seeds.circles) {
+      if (ci.beam == cj.beam) continue;
+      const AcousticBeam& bj = model.beams()[cj.beam];
+      for (HullPart post : {HullPart::kPostPort, HullPart::kPostStarboard}) {
+        const auto x = body_post_point(model, ci.beam, cj.beam, ci.body_m, ranges[static_cast<Eigen::Index>(ci.beam)],
+                                       cj.post_m - cal.post_bias_m, post, heading, axes);
+        if (!x) continue;
+        double q[3];
+        hull_part_range(model.options().hull, post, bj.origin_world_m, x->x(), x->y(), model.target_z_m(), axes, q);
+        if (cos_off_axis_exceeds(bj.origin_world_m, bj.axis_world, Eigen::Vector3d(q[0], q[1], q[2]), bj.cos_outer_edge))
+          out.push_back(*x);
+      }
+    }
+  return out;
+}
+
 // The seeds of one heading, scored: the pairwise points first, and when they do not pin the
 // pose (pairs_pin_the_pose), the sweep at the coarse step, then at the fine step within one
 // coarse step of the best few coarse bearings, ranked ahead of the pairwise points.
@@ -345,6 +401,12 @@ std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel&
     }
   }
   for (auto& p : pairs) ranked.push_back(std::move(p));
+  // The body-post seeds only where a third echo can confirm one: two range circles always meet
+  // somewhere, and two echoes read as body and post give an exact, wrong pose as readily as a
+  // right one (a leader beside the head with one beam on it was read 28 cm off).
+  if (o.hull.model_posts && o.mixed_post_seeds && seeds.circles.size() >= 3)
+    for (const Eigen::Vector2d& x : mixed_post_points(model, cal, ranges, heading, seeds))
+      if (auto f = scored_seed(model, cal, ranges, classes, heading, x)) ranked.emplace_back(f->score, std::move(*f));
   return ranked;
 }
 
@@ -401,17 +463,23 @@ std::vector<HeadingFit> association_alternatives(const AcousticEchoModel& model,
   const AssociationAlternatives which = model.options().association_alternatives;
   if (!fit.solved || which == AssociationAlternatives::kNone) return out;
   const double gate = model.options().association_gate_m;
+  const double slack = model.options().alternative_cone_slack_deg * M_PI / 180.0;
   for (std::size_t i = 0; i < fit.association.size(); ++i) {
-    if (!fit.association[i]) continue;
     const int ri = static_cast<int>(i);
-    for (const EchoAssociation& a : model.associations(ri, ranges[ri], fit.xy, fit.heading_rad, cal, gate)) {
-      if (a.part == fit.association[i]->part) continue;
-      if (which == AssociationAlternatives::kBody && !(is_body_part(a.part) && is_body_part(fit.association[i]->part)))
+    // An echo left unexplained because the part that explains its range lies just beside the
+    // cone: the pose with the echo off that part, the cone constraint pulling the part in.
+    const bool beside = !fit.association[i] && classes[i] == EchoClass::kCandidate && slack > 0;
+    if (!fit.association[i] && !beside) continue;
+    for (const EchoAssociation& a :
+         model.associations(ri, ranges[ri], fit.xy, fit.heading_rad, cal, gate, beside ? slack : 0.0)) {
+      if (!beside && a.part == fit.association[i]->part) continue;
+      if (!beside && which == AssociationAlternatives::kBody &&
+          !(is_body_part(a.part) && is_body_part(fit.association[i]->part)))
         continue;
       HeadingFit start = fit;
       start.association[i] = a;
       start.score = std::numeric_limits<double>::infinity();  // the start does not compete: its pose is fit's
-      HeadingFit f = refine(model, cal, ranges, classes, start, ri);
+      HeadingFit f = refine(model, cal, ranges, classes, start, ri, beside);
       // A distinct optimum: solved, the echo still off the other part, a pose of its own.
       if (!f.solved || !std::isfinite(f.score) || !f.association[i] || f.association[i]->part != a.part) continue;
       bool seen = (f.xy - fit.xy).norm() < 1e-3;

@@ -40,6 +40,13 @@ struct SeedPositions {
   /// Pairwise intersections of the circles a frame post's axis lies on (range + post radius),
   /// one per pair of hearing beams: where either post would stand (world, horizontal).
   std::vector<Eigen::Vector2d> post_points;
+  /// A hearing beam's two circles (horizontal radii about its ranger): the reference point's
+  /// (range + a typical echo offset) and a post axis' (range + the post's radius).
+  struct Circles {
+    std::size_t beam = 0;
+    double body_m = 0.0, post_m = 0.0;
+  };
+  std::vector<Circles> circles;  ///< one per hearing beam, for the mixed hull-post seeds
   /// The leader's reference point for a post at `axis_xy` under heading axes `axes`.
   static Eigen::Vector2d behind_post(const LeaderHullOptions& hull, HullPart post, const Eigen::Vector2d& axis_xy,
                                      const HeadingAxes& axes);

@@ -179,6 +179,8 @@ std::vector<Problem> AcousticTrilaterationOptions::validate() const {
   p.require(std::isfinite(seed_coarse_step_deg) && seed_coarse_step_deg >= 0 && seed_coarse_step_deg <= 30,
             "seed_coarse_step_deg", "must be in [0, 30] deg (got " + format_number(seed_coarse_step_deg) + ")");
   p.require(starts >= 1 && starts <= 50, "starts", "must be in [1, 50] (got " + std::to_string(starts) + ")");
+  p.require(std::isfinite(alternative_cone_slack_deg) && alternative_cone_slack_deg >= 0 && alternative_cone_slack_deg <= 30,
+            "alternative_cone_slack_deg", "must be in [0, 30] deg (got " + format_number(alternative_cone_slack_deg) + ")");
   p.require(std::isfinite(sweep_skip_score) && sweep_skip_score >= 0, "sweep_skip_score",
             "must be >= 0 (0: always sweep) (got " + format_number(sweep_skip_score) + ")");
   p.require(std::isfinite(start_skip_score) && start_skip_score >= 0, "start_skip_score",

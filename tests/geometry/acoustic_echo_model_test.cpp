@@ -3,6 +3,7 @@
 // nearest audible surface inside the cone).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -189,6 +190,54 @@ TEST(AcousticEchoModel, AssociationsListEveryPartAssociatePicksFrom) {
         }
   EXPECT_GT(checked, 100);
   EXPECT_GT(several, 10);
+}
+
+// With a cone slack, associations() lists the parts that would explain an echo were the cone
+// that much wider: each outside the cone's edge (half angle + margin) and within the slack,
+// within the gate, and none of them a part the cone itself already holds.
+TEST(AcousticEchoModel, WithAConeSlackAssociationsListThePartsBesideTheCone) {
+  const SensorRig rig = SensorRig::paper_default();
+  const AcousticTrilaterationOptions o;
+  const AcousticEchoModel model(rig, o, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(o, rig.rangers.size());
+  const double slack = 4.5 * M_PI / 180.0, margin = o.cone_margin_deg * M_PI / 180.0;
+  int beside = 0, own = 0;
+  for (double x = 0.7; x <= 1.3; x += 0.05)
+    for (double y = 0.65; y <= 1.2; y += 0.05)
+      for (double heading : {0.785398, 0.0, -0.785398})
+        for (int ranger = 0; ranger < 4; ++ranger)
+          for (int k = 0; k < kHullPartCount; ++k) {
+            const Eigen::Vector2d xy(x, y);
+            const auto part = static_cast<HullPart>(k);
+            const double range = model.part_range_m(ranger, part, xy, heading);
+            const auto in_cone = model.associations(ranger, range, xy, heading, cal, o.association_gate_m);
+            const auto wider = model.associations(ranger, range, xy, heading, cal, o.association_gate_m, slack);
+            const double half = model.beams()[static_cast<std::size_t>(ranger)].half_angle_rad;
+            for (const EchoAssociation& a : wider) {
+              ++beside;
+              const double off = model.part_off_axis_rad(ranger, a.part, xy, heading);
+              EXPECT_GT(off, half + margin - 1e-9);
+              EXPECT_LT(off, half + margin + slack + 1e-9);
+              EXPECT_LE(std::abs(a.corrected_range_m - a.model_range_m), o.association_gate_m + o.association_gate_sigma * a.sigma_m);
+              for (const EchoAssociation& b : in_cone) EXPECT_NE(a.part, b.part);
+            }
+            // The part itself, beside the cone by less than the slack, is listed unless an
+            // audible part surely inside the cone (and within the range limits) is nearer by
+            // more than the gate: the first echo would be that one's.
+            const AcousticBeam& b = model.beams()[static_cast<std::size_t>(ranger)];
+            bool hidden = false;
+            for (HullPart p : model.audible_parts()) {
+              const double r = model.part_range_m(ranger, p, xy, heading);
+              hidden = hidden || (model.part_off_axis_rad(ranger, p, xy, heading) < half - margin && r >= b.min_range_m &&
+                                  r <= b.max_range_m && r < range - o.association_gate_m);
+            }
+            const double off = model.part_off_axis_rad(ranger, part, xy, heading);
+            if (off > half + margin + 1e-6 && off < half + margin + slack - 1e-6 && !hidden && ++own)
+              EXPECT_TRUE(std::any_of(wider.begin(), wider.end(), [&](const EchoAssociation& a) { return a.part == part; }))
+                  << "part " << k << " at " << xy.transpose() << " heading " << heading;
+          }
+  EXPECT_GT(beside, 100);
+  EXPECT_GT(own, 50);
 }
 
 }  // namespace

@@ -335,14 +335,16 @@ TEST(AcousticTrilateration, OptionsValidationListsEveryProblemAtOnce) {
   o.start_skip_score = kNaN;
   o.function_tolerance = 0;
   o.initial_trust_region_radius = kNaN;
+  o.alternative_cone_slack_deg = -1;
   const auto problems = o.validate();
   std::set<std::string> keys;
   for (const auto& p : problems) keys.insert(p.key);
   for (const char* k : {"hull.hull_diameter_m", "heading_hypotheses_deg[1]", "noise.sigma_floor_m", "loss_scale_sigma",
                         "environment_map.resolution_m", "covariance_range_edges_m[1]", "starts", "heading_prune_cost", "ping_agreement_m", "heading_temperature",
-                        "sweep_skip_score", "start_skip_score", "function_tolerance", "initial_trust_region_radius"})
+                        "sweep_skip_score", "start_skip_score", "function_tolerance", "initial_trust_region_radius",
+                        "alternative_cone_slack_deg"})
     EXPECT_EQ(keys.count(k), 1u) << k;
-  EXPECT_EQ(problems.size(), 14u);
+  EXPECT_EQ(problems.size(), 15u);
   EXPECT_TRUE(AcousticTrilaterationOptions{}.validate().empty());
   EXPECT_THROW(AcousticTrilateration("x", SensorRig::paper_default(), o), ConfigError);
 }

@@ -164,6 +164,11 @@ struct AcousticTrilaterationOptions {
   /// Near the head a turned leader's posts ring two beams while its hull rings a third, and
   /// neither the reference-point intersections nor the sweep start near that pose.
   bool post_seeds = true;
+  /// With hull.model_posts: also seed where one beam's echo comes off the body and another's off
+  /// a frame post. At each heading the post's circle about its ranger, moved back by the post's
+  /// offset from the reference point, meets the body's circle about the other ranger: a baseline
+  /// of the post's offset (0.2 m), where two beams hearing the same post are 6 cm apart.
+  bool mixed_post_seeds = true;
   /// A ranger reports its first echo: an echo is not matched to a part that lies more than the
   /// association gate behind an audible part inside the cone by more than cone_margin_deg and
   /// within the ranger's range limits (a part inside its blanking distance is not heard).
@@ -177,6 +182,10 @@ struct AcousticTrilaterationOptions {
   /// wrong. body: alternatives among the hull and thrusters (measured: as accurate as all, with
   /// 30 % fewer refinements); all: the frame posts too; none: the converged association only.
   AssociationAlternatives association_alternatives = AssociationAlternatives::kBody;
+  /// With association_alternatives: an echo a fit leaves unexplained because the part that
+  /// explains its range lies beside the beam's cone, by no more than this, also gives an
+  /// alternative with the echo off that part (0: none) [deg].
+  double alternative_cone_slack_deg = 4.5;
   /// A heading skips the bearing sweep when one of the range circles' pairwise intersections,
   /// after its radial step, explains every candidate echo, three or more, at a score below this
   /// (5: half an unexplained echo's cost). The sweep finds the bearing where the circles do not
@@ -247,11 +256,15 @@ struct AcousticTrilaterationOptions {
       "bearing step of the sweep's first pass, refined at seed_step_deg around its best bearings; <= seed_step_deg: one pass [deg]");
     v("post_seeds", post_seeds,
       "with hull.model_posts: also seed where two beams' echoes come off the same frame post");
+    v("mixed_post_seeds", mixed_post_seeds,
+      "with hull.model_posts: also seed where one beam's echo comes off the body and another's off a frame post");
     v("first_echo_nearest", first_echo_nearest,
       "an echo is not matched to a part behind an audible part surely inside the cone (the first echo)");
     v("association_alternatives", association_alternatives,
       "none, body or all: also refine the pose with an echo off another part that explains it within the gate, "
       "and mix the optima");
+    v("alternative_cone_slack_deg", alternative_cone_slack_deg,
+      "an unexplained echo whose part lies beside the cone by at most this gives an association alternative [deg]");
     v("sweep_skip_score", sweep_skip_score,
       "a heading skips the bearing sweep when a pairwise range-circle seed explains every candidate echo below this score; 0: always sweep");
     v("start_skip_score", start_skip_score,
