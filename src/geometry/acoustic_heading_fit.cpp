@@ -363,7 +363,8 @@ std::vector<Eigen::Vector2d> mixed_post_points(const AcousticEchoModel& model, c
 
 // The seeds of one heading, scored: the pairwise points first, and when they do not pin the
 // pose (pairs_pin_the_pose), the sweep at the coarse step, then at the fine step within one
-// coarse step of the best few coarse bearings, ranked ahead of the pairwise points.
+// coarse step of the best few coarse bearings, ranked ahead of the pairwise points, and after
+// them the body-post points.
 std::vector<std::pair<double, HeadingFit>> ranked_seeds(const AcousticEchoModel& model, const AcousticCalibration& cal,
                                                         const Eigen::VectorXd& ranges,
                                                         const std::vector<EchoClass>& classes, double heading,

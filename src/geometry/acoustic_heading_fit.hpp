@@ -67,8 +67,10 @@ double score_pose(const AcousticEchoModel& model, const AcousticCalibration& cal
 
 /// The seeds of one heading, scored: the sweep at the options' seed_coarse_step_deg, then at
 /// seed_step_deg around its best few bearings, then the pairwise points (the reference point's,
-/// then the posts' placed behind them at this heading); only the pairwise points when one of
-/// them explains every candidate echo (three or more) below the options' sweep_skip_score.
+/// then the posts' placed behind them at this heading), then with three or more hearing beams
+/// the body-post points (mixed_post_seeds: one beam's echo off the hull, another's off a post);
+/// only the pairwise points when one of them explains every candidate echo (three or more)
+/// below the options' sweep_skip_score.
 struct RankedSeeds {
   double heading_rad = 0.0;
   std::vector<std::pair<double, HeadingFit>> seeds;  ///< (score, seed after its radial step)
@@ -89,7 +91,10 @@ HeadingFit refine_seeds(const AcousticEchoModel& model, const AcousticCalibratio
 /// from there with that part (then re-associated until stable, as refine_seeds() does). Kept
 /// when the echo is still that part's at the result and the pose is a new one. Near the head one
 /// beam may hear the hull or a thruster a few centimetres apart; the two poses are both
-/// consistent with the pings, and a mixture over them says so.
+/// consistent with the pings, and a mixture over them says so. Also, with
+/// alternative_cone_slack_deg, for each candidate echo `fit` leaves unexplained whose range a
+/// part beside that beam's cone (by no more than the slack) explains: refined with the echo off
+/// that part, its cone constraint drawing it inside the nominal edge.
 std::vector<HeadingFit> association_alternatives(const AcousticEchoModel& model, const AcousticCalibration& cal,
                                                  const Eigen::VectorXd& ranges, const std::vector<EchoClass>& classes,
                                                  const HeadingFit& fit);
