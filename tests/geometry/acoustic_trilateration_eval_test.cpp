@@ -1,11 +1,13 @@
 // Development measurement of acoustic_trilateration on a simulated dataset (disabled: it needs
 // the quick dataset on disk). It computes the harness's definitions (beams_seeing from the
 // target envelope, crlb_m from each case's own range noise, RMSE, coverage95, valid fraction)
-// per grid row for a fit/test split of frames and for held-out locations. Run:
+// per grid row for a fit/test split of frames and for held-out locations, and the range-only
+// bound of the leader as an extended target beside the harness's point-target one. Run:
 //   TRIFUSE_QUICK_DATASET=/work/data/quick build/tests/trifuse_geometry_tests \
 //     --gtest_also_run_disabled_tests --gtest_filter='*AcousticQuickEval*'
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +28,8 @@ struct Frame {
   GroundTruth truth;
   int beams_seeing = 0;
   double crlb_trace = NAN;  // trace(J^-1), NaN when J is singular
+  std::vector<double> sigma_m;  // each ranger's range noise, from the case's own echoes
+  std::vector<bool> sees;       // each ranger's cone holds the target's envelope
   int location = 0;  // checkerboard index (ix + iy) of the grid location
   int frame = 0;
 };
@@ -99,6 +103,8 @@ std::vector<Frame> load(const data::DatasetReader& reader) {
       fr.beams_seeing = n_see;
       fr.location = location;
       fr.frame = static_cast<int>(f);
+      fr.sigma_m = sigma;
+      fr.sees = sees;
       Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
       for (std::size_t i = 0; i < rig.rangers.size(); ++i) {
         if (!sees[i] || !fr.obs.ranges || !std::isfinite(fr.obs.ranges->range_m[static_cast<Eigen::Index>(i)])) continue;
@@ -242,6 +248,54 @@ void evaluate(const char* title, const SensorRig& rig, const std::vector<Frame>&
                 a.valid ? double(a.covered) / a.valid : NAN, double(a.valid) / a.n);
   }
   std::printf("   direction accuracy (>=3 beams, valid): %.3f of %d\n", dir_n ? double(dir_ok) / dir_n : NAN, dir_n);
+}
+
+// The harness's crlb_m is a point-target bound: u is the unit vector from the ranger to the
+// leader's reference point. An echo off a surface moves with the leader along the unit vector
+// from the ranger to the point it came off instead (the nearest point of the part the truth's
+// association gives, in the estimator's own model), and those are less spread: the bound of the
+// same ranges and noise for that extended target, per row (beams >= 3, the case's own noise,
+// the beams that see the target and whose echo the model associates at the truth). Association
+// ambiguity (hull or thruster) is not in it.
+TEST(AcousticQuickEval, DISABLED_ExtendedTargetBoundPerRow) {
+  const char* env = std::getenv("TRIFUSE_QUICK_DATASET");
+  const data::DatasetReader reader(env ? env : "/work/data/quick");
+  const SensorRig& rig = reader.header().rig;
+  const AcousticTrilaterationOptions o;
+  const AcousticEchoModel model(rig, o, EnvironmentMap::from_pool({}));
+  const AcousticCalibration cal = default_calibration(o, rig.rangers.size());
+  std::map<int, std::array<double, 3>> rows;  // row (cm): sum point bound^2, sum extended^2, n
+  for (const Frame& f : load(reader)) {
+    if (f.beams_seeing < 3 || !std::isfinite(f.crlb_trace) || !f.obs.ranges) continue;
+    RangeReadings readings;
+    std::vector<EchoClass> classes;
+    if (model.readings(*f.obs.ranges, readings) || model.classify(readings, classes)) continue;
+    const Eigen::Vector2d xy(f.truth.x_m, f.truth.y_m);
+    std::vector<std::optional<EchoAssociation>> a;
+    score_pose(model, cal, readings.range_m, classes, xy, f.truth.heading_rad, &a);
+    Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
+    int used = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!a[i] || !f.sees[i] || !(f.sigma_m[i] > 0)) continue;
+      const Eigen::Vector3d& o_i = model.beams()[i].origin_world_m;
+      double q[3];
+      hull_part_range(o.hull, a[i]->part, o_i, xy.x(), xy.y(), model.target_z_m(), HeadingAxes(f.truth.heading_rad), q);
+      const Eigen::Vector3d v = Eigen::Vector3d(q[0], q[1], q[2]) - o_i;
+      const Eigen::Vector2d g = v.head<2>() / v.norm();  // d(range) / d(leader's horizontal position)
+      J += g * g.transpose() / (f.sigma_m[i] * f.sigma_m[i]);
+      ++used;
+    }
+    if (used < 2 || !(std::abs(J.determinant()) > 1e-9 * J.trace() * J.trace())) continue;
+    auto& r = rows[static_cast<int>(std::lround(f.truth.y_m * 10))];
+    r[0] += f.crlb_trace;
+    r[1] += J.inverse().trace();
+    r[2] += 1;
+  }
+  std::printf("   %5s %5s %10s %13s %6s\n", "row_m", "n", "point_m", "extended_m", "ratio");
+  for (const auto& [row, r] : rows)
+    std::printf("   %5.1f %5.0f %10.4f %13.4f %6.2f\n", row / 10.0, r[2], std::sqrt(r[0] / r[2]), std::sqrt(r[1] / r[2]),
+                std::sqrt(r[1] / r[0]));
+  EXPECT_FALSE(rows.empty());
 }
 
 TEST(AcousticQuickEval, DISABLED_PerRowAgainstCrlb) {
