@@ -313,8 +313,10 @@ void WakeFitEstimator::fit(const LabelledSource& train) {
     o.model_error_fraction = calibrate_model_error(g, near.size() >= 8 ? near : windows, o, c.data());
   }
   o.jet = wake::unpack(c.data());
-  // Run the detector and the hypothesis fits on the training windows that pass it.
-  const double threshold = wake::detection_threshold(o);
+  // Run the detector, at the calibration's false-alarm rate, and the hypothesis fits on the
+  // training windows that pass it.
+  const double threshold =
+      wake::detection_threshold(o.calibration_false_alarm, wake::detection_components(o.detection_variance));
   std::vector<bool> detected;
   for (const auto& w : windows)
     detected.push_back(wake::detection_statistic(w.features, o.noise, o.detection_variance) >= threshold);

@@ -107,6 +107,8 @@ std::vector<Problem> WakeFitOptions::validate() const {
   p.require(stuck_run_samples == 0 || stuck_run_samples >= 2, "stuck_run_samples", "must be 0 (off) or >= 2");
   p.require(std::isfinite(detection_false_alarm) && detection_false_alarm > 0 && detection_false_alarm < 0.5,
             "detection_false_alarm", "must be in (0, 0.5) (got " + format_number(detection_false_alarm) + ")");
+  p.require(std::isfinite(calibration_false_alarm) && calibration_false_alarm > 0 && calibration_false_alarm < 0.5,
+            "calibration_false_alarm", "must be in (0, 0.5) (got " + format_number(calibration_false_alarm) + ")");
   p.require(std::isfinite(model_error_fraction) && model_error_fraction >= 0, "model_error_fraction",
             "must be >= 0 (got " + format_number(model_error_fraction) + ")");
   positive(p, temperature, "temperature");

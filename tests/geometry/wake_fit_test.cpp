@@ -543,6 +543,29 @@ TEST(WakeFit, AComponentsOffsetsAreWhatItsModelAddsToTheJet) {
 
 // ---------------------------------------------------------------- options
 
+// fit() calibrates on the training windows a detector at calibration_false_alarm passes,
+// whatever detection_false_alarm estimates are decided with: a looser detector does not change
+// what was learned from confident wakes, while calibrating at the looser rate does (the
+// synthetic split has windows between the two thresholds).
+TEST(WakeFit, ALooserDetectorCalibratesOnTheSameConfidentWindows) {
+  const SensorRig rig = SensorRig::paper_default();
+  WakeFitOptions strict;
+  strict.calibration_stride = 1;
+  WakeFitOptions loose = strict, loose_calibration = strict;
+  loose.detection_false_alarm = loose_calibration.detection_false_alarm = 0.3;
+  loose_calibration.calibration_false_alarm = 0.3;
+  WakeFitEstimator a("wake_fit", strict, rig), b("wake_fit", loose, rig), c("wake_fit", loose_calibration, rig);
+  for (WakeFitEstimator* e : {&a, &b, &c}) e->fit(SyntheticSource(rig));
+  EXPECT_EQ(a.calibrated().temperature, b.calibrated().temperature);
+  EXPECT_EQ(a.calibrated().covariance_scale, b.calibrated().covariance_scale);
+  EXPECT_EQ(a.calibrated().fit_gate_residual, b.calibrated().fit_gate_residual);
+  EXPECT_EQ(a.calibrated().location_priors.size(), b.calibrated().location_priors.size());
+  EXPECT_EQ(b.calibrated().detection_false_alarm, 0.3);
+  EXPECT_TRUE(a.calibrated().temperature != c.calibrated().temperature ||
+              a.calibrated().covariance_scale != c.calibrated().covariance_scale ||
+              a.calibrated().location_priors.size() != c.calibrated().location_priors.size());
+}
+
 TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
   WakeFitOptions o;
   o.jet.spread_rate = -1;
@@ -557,15 +580,16 @@ TEST(WakeFitOptions, ValidationListsEveryProblemAtOnce) {
   o.novel_location_weight = 1.0;
   o.component_prune_cost = std::nan("");
   o.fit_gate_factor = -1.0;
+  o.calibration_false_alarm = 0.0;
   const auto problems = o.validate();
   std::vector<std::string> keys;
   for (const auto& p : problems) keys.push_back(p.key);
   for (const char* k : {"jet.spread_rate", "noise.still_fluct_pa", "thruster_spacing_m", "search_x_m", "min_samples",
                         "detection_false_alarm", "prior_left.sd_m", "jet_calibration_range_m",
                         "location_priors[0].direction", "location_priors[0].weight", "location_priors[0].fluct_offset_pa",
-                        "novel_location_weight", "component_prune_cost", "fit_gate_factor"})
+                        "novel_location_weight", "component_prune_cost", "fit_gate_factor", "calibration_false_alarm"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
-  EXPECT_EQ(problems.size(), 14u);
+  EXPECT_EQ(problems.size(), 15u);
   // Offsets for another number of ports than the rig has are refused when the estimator is built.
   WakeFitOptions wrong;
   wrong.location_priors.push_back(WakeLocationPrior{1, WakePositionPrior{}, 1.0, {1.0, 2.0}, {0.0, 0.0}});

@@ -144,6 +144,11 @@ struct WakeFitOptions {
   /// few-pascal noise never repeats that long).
   int stuck_run_samples = 10;
   double detection_false_alarm = 0.001;  ///< still-water probability of declaring a wake
+  /// The false-alarm rate of the detection test that picks the training windows fit()
+  /// calibrates on (the location components, priors, temperature, covariance scale, fit gate):
+  /// confident wakes only, whatever detection_false_alarm an estimate is decided with. A looser
+  /// detector then does not fill the calibration with windows near the noise.
+  double calibration_false_alarm = 0.001;
   /// The detection test also scores the ports' window variance about their means: a far
   /// leader's wake still arriving raises it, where the consecutive differences of the
   /// fluctuation barely move. Off: the steady-jet model then misreads those far leaders' action
@@ -202,6 +207,8 @@ struct WakeFitOptions {
     v("max_plausible_pa", max_plausible_pa, "a port beyond this |relative pressure| is broken, the window unusable [Pa]");
     v("stuck_run_samples", stuck_run_samples, "identical trailing samples that mark a port as stuck");
     v("detection_false_alarm", detection_false_alarm, "still-water probability of declaring a wake");
+    v("calibration_false_alarm", calibration_false_alarm,
+      "false-alarm rate of the detection that picks the training windows fit() calibrates on");
     v("detection_variance", detection_variance,
       "the detection test also scores the ports' window variance (slow turbulence of a weak wake)");
     v("fit_gate_factor", fit_gate_factor,
