@@ -120,7 +120,13 @@ struct AcousticTrilaterationOptions {
   double loss_scale_sigma = 3.0;        ///< where the robust loss bends [sigma]
   double association_gate_m = 0.03;     ///< an echo farther than this (+ gate_sigma) from every part is not the leader's
   double association_gate_sigma = 4.0;  ///< ... plus this many sigma of its range
-  double outlier_cost = 10.0;           ///< negative log-likelihood charged for an echo left unexplained
+  /// Negative log-likelihood charged for an echo left unexplained (and for a silent beam whose
+  /// cone holds the body): the log ratio of a perfect inlier's density, 1 / (sqrt(2 pi) sigma)
+  /// with sigma about 3.4 mm (4.8), to an outlier's, p_out uniform over the 3.4 m before the
+  /// background (p_out x 0.29 / m). A consensus reading (ping_consensus) is an outlier only
+  /// when its pings have no majority, p_out 0.001-0.003 for the pool's 2 % outlier and 2 %
+  /// dropout pings: 12-13. (10, the value before, is p_out 0.02: a single ping's rate.)
+  double outlier_cost = 13.0;
   double cone_margin_deg = 1.5;         ///< tolerance of the cone tests (soft cone edge)
   /// A frame post inside a beam's cone (by more than the margin) must have been heard, as the
   /// hull and thrusters must: a beam that heard only the background rules out such poses too.
