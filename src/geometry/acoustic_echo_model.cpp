@@ -211,6 +211,8 @@ AcousticEchoModel::EchoCandidates AcousticEchoModel::echo_candidates(int ranger,
     out.model_m[k] = hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
     const Eigen::Vector3d nearest(q[0], q[1], q[2]);
     inside[k] = cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, cos_outer_edge);
+    if (cos_outer_edge != b.cos_outer_edge)
+      out.beyond_edge[k] = !cos_off_axis_exceeds(b.origin_world_m, b.axis_world, nearest, b.cos_outer_edge);
     // A blocker must be one the ranger can hear: audible, surely inside, within its range limits.
     if (options_.first_echo_nearest && inside[k] && out.model_m[k] < nearest_m && is_audible(part) &&
         out.model_m[k] >= b.min_range_m && out.model_m[k] <= b.max_range_m &&
@@ -261,12 +263,7 @@ std::vector<EchoAssociation> AcousticEchoModel::associations(int ranger, double 
   for (int k = 0; k < e.parts; ++k) {
     if (!e.may_ring[k]) continue;
     const auto part = static_cast<HullPart>(k);
-    if (cone_slack_rad > 0) {  // only the parts beside the cone
-      double q[3];
-      hull_part_range(options_.hull, part, b.origin_world_m, xy.x(), xy.y(), target_z_m_, axes, q);
-      if (cos_off_axis_exceeds(b.origin_world_m, b.axis_world, Eigen::Vector3d(q[0], q[1], q[2]), b.cos_outer_edge))
-        continue;
-    }
+    if (cone_slack_rad > 0 && !e.beyond_edge[k]) continue;  // only the parts beside the cone
     double& c = corr[is_body_part(part) ? 0 : 1];
     if (std::isnan(c)) c = correction_m(ranger, part, aspect, xy, heading, cal);
     const double corrected = range_m - c;

@@ -111,6 +111,8 @@ class AcousticEchoModel {
     double sigma_m = 0.0, gate_m = 0.0;
     double model_m[kHullPartCount] = {};
     bool may_ring[kHullPartCount] = {};
+    /// With a cone wider than the beam's (a slack): the part is beyond the beam's own edge.
+    bool beyond_edge[kHullPartCount] = {};
   };
   EchoCandidates echo_candidates(int ranger, double range_m, const Eigen::Vector2d& xy, const HeadingAxes& axes,
                                  double gate_m, const AcousticCalibration& cal, double cos_outer_edge) const;

@@ -315,8 +315,7 @@ void WakeFitEstimator::fit(const LabelledSource& train) {
   o.jet = wake::unpack(c.data());
   // Run the detector, at the calibration's false-alarm rate, and the hypothesis fits on the
   // training windows that pass it.
-  const double threshold =
-      wake::detection_threshold(o.calibration_false_alarm, wake::detection_components(o.detection_variance));
+  const double threshold = wake::calibration_threshold(o);
   std::vector<bool> detected;
   for (const auto& w : windows)
     detected.push_back(wake::detection_statistic(w.features, o.noise, o.detection_variance) >= threshold);

@@ -50,6 +50,10 @@ double detection_threshold(double alpha, int components = 2);
 inline double detection_threshold(const WakeFitOptions& o) {
   return detection_threshold(o.detection_false_alarm, detection_components(o.detection_variance));
 }
+/// The same at calibration_false_alarm: the threshold that picks fit()'s training windows.
+inline double calibration_threshold(const WakeFitOptions& o) {
+  return detection_threshold(o.calibration_false_alarm, detection_components(o.detection_variance));
+}
 /// P(chi-square with k degrees of freedom > t), for k >= 1 (closed forms for integer k).
 double chi2_survival(double t, int k);
 
