@@ -26,10 +26,14 @@ std::vector<double> softmax_of_costs(const std::vector<double>& costs, double te
 double fit_softmax_temperature(const std::vector<ScoredDecision>& decisions, double fallback,
                                const TemperatureSearch& search) {
   std::vector<const ScoredDecision*> usable;
-  for (const auto& d : decisions)
-    if (d.truth >= 0 && static_cast<std::size_t>(d.truth) < d.costs.size() &&
-        std::isfinite(d.costs[static_cast<std::size_t>(d.truth)]))
-      usable.push_back(&d);
+  for (const auto& d : decisions) {
+    if (d.truth < 0 || static_cast<std::size_t>(d.truth) >= d.costs.size() ||
+        !std::isfinite(d.costs[static_cast<std::size_t>(d.truth)]))
+      continue;
+    // With one finite cost P(truth) is 1 at every temperature: the decision says nothing about it.
+    const auto finite = std::count_if(d.costs.begin(), d.costs.end(), [](double c) { return std::isfinite(c); });
+    if (finite >= 2) usable.push_back(&d);
+  }
   if (static_cast<int>(usable.size()) < search.min_decisions) return fallback;
   double best_t = fallback, best_ll = -std::numeric_limits<double>::infinity();
   const double hi = std::log(search.max_temperature) + 1e-12;

@@ -45,6 +45,12 @@ Condition::Term Condition::parse_term(const std::string& t, ConditionThresholds 
   if (t == "out_of_view") return {Term::kOutOfView};
   if (t == "wake") return {Term::kWake, th.wake_rms_ratio};
   if (t == "no_wake") return {Term::kNoWake, th.wake_rms_ratio};
+  if (t == "turned") return {Term::kTurned};
+  if (starts_with(t, "dir=")) {
+    const auto d = parse_direction(t.substr(4));
+    if (!d) throw std::invalid_argument("'" + t + "': expected dir=L, dir=S or dir=R");
+    return {Term::kDirection, static_cast<double>(static_cast<int>(*d))};
+  }
   const std::pair<const char*, Term::Kind> ops[] = {
       {"y<=", Term::kYLe}, {"y>=", Term::kYGe}, {"y<", Term::kYLt}, {"y>", Term::kYGt},
       {"beams>=", Term::kBeamsGe}, {"beams<=", Term::kBeamsLe}, {"beams=", Term::kBeamsEq}, {"in_view>=", Term::kInViewGe}};
@@ -55,7 +61,7 @@ Condition::Term Condition::parse_term(const std::string& t, ConditionThresholds 
     return {Term::kRow, std::stoi(t.substr(1)) / 100.0};
   throw std::invalid_argument("unknown condition '" + t +
                               "' (known: all, near, far, rows, yNNN, y<=V, y>=V, beams>=N, beams<=N, beams=N, in_view, "
-                              "in_view>=F, out_of_view, wake, no_wake; join with '&')");
+                              "in_view>=F, out_of_view, wake, no_wake, dir=L, dir=S, dir=R, turned; join with '&')");
 }
 
 Condition Condition::parse(const std::string& text, ConditionThresholds th) {
@@ -119,6 +125,8 @@ bool Condition::matches(const ConditionInput& in) const {
       case Term::kOutOfView: ok = in.in_view <= 0.0; break;
       case Term::kWake: ok = in.wake_ratio >= t.value; break;
       case Term::kNoWake: ok = !(in.wake_ratio >= t.value); break;
+      case Term::kDirection: ok = static_cast<int>(in.truth_direction) == static_cast<int>(t.value); break;
+      case Term::kTurned: ok = in.truth_direction != Direction::kStraight; break;
     }
     if (!ok) return false;
   }

@@ -66,6 +66,13 @@ TEST(FitSoftmaxTemperature, KeepsTheFallbackWithTooFewDecisionsAndIgnoresUnfitte
   for (int i = 0; i < 50; ++i) with_unfitted.push_back(ScoredDecision{{1.0, kInf, 3.0}, 1});
   with_unfitted.push_back(ScoredDecision{{1.0, 2.0}, 5});  // an index out of range
   EXPECT_EQ(fit_softmax_temperature(with_unfitted, 1.0), base);
+  // Nor does one with a single finite cost: P(truth) = 1 at every temperature. An estimator with
+  // one hypothesis keeps its fallback instead of the search's lower bound.
+  auto with_single = drawn_at(2.0, 400, 5);
+  for (int i = 0; i < 50; ++i) with_single.push_back(ScoredDecision{{kInf, 4.0, kInf}, 1});
+  EXPECT_EQ(fit_softmax_temperature(with_single, 1.0), base);
+  std::vector<ScoredDecision> single(40, ScoredDecision{{3.0}, 0});
+  EXPECT_EQ(fit_softmax_temperature(single, 1.75), 1.75);
   // The search's bounds hold: decisions that always pick the cheapest want T -> 0.
   std::vector<ScoredDecision> sure;
   for (int i = 0; i < 20; ++i) sure.push_back(ScoredDecision{{0.0, 1.0, 2.0}, 0});

@@ -44,6 +44,25 @@ TEST(Condition, VisibilityAndConjunctions) {
   EXPECT_EQ(c.name(), "y<=1.9&in_view");
 }
 
+TEST(Condition, TheLeadersAction) {
+  ConditionInput in = at(0.9, 3);
+  const Condition left = Condition::parse("dir=L"), straight = Condition::parse("dir=S"),
+                  right = Condition::parse("dir=R"), turned = Condition::parse("turned");
+  const Condition near_left = Condition::parse("y090&beams>=3&dir=L");
+  for (Direction d : {Direction::kLeft, Direction::kStraight, Direction::kRight}) {
+    in.truth_direction = d;
+    EXPECT_EQ(left.matches(in), d == Direction::kLeft) << to_code(d);
+    EXPECT_EQ(straight.matches(in), d == Direction::kStraight) << to_code(d);
+    EXPECT_EQ(right.matches(in), d == Direction::kRight) << to_code(d);
+    EXPECT_EQ(turned.matches(in), d != Direction::kStraight) << to_code(d);
+    EXPECT_EQ(near_left.matches(in), d == Direction::kLeft) << to_code(d);
+  }
+  in.truth_direction = Direction::kLeft;
+  EXPECT_FALSE(near_left.matches({1.0, 1.9, 3, 0.0, 0.0, Direction::kLeft}));
+  EXPECT_NE(Condition::check("dir=X").find("dir=X"), std::string::npos);
+  EXPECT_NE(Condition::check("dir=").find("dir=L, dir=S or dir=R"), std::string::npos);
+}
+
 TEST(Condition, ExpandsRowsFromTheData) {
   const auto cs = Condition::expand({"all", "rows"}, {0.7, 1.9}, {});
   ASSERT_EQ(cs.size(), 3u);

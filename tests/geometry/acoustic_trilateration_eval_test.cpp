@@ -265,6 +265,7 @@ TEST(AcousticQuickEval, DISABLED_ExtendedTargetBoundPerRow) {
   const AcousticEchoModel model(rig, o, EnvironmentMap::from_pool({}));
   const AcousticCalibration cal = default_calibration(o, rig.rangers.size());
   std::map<int, std::array<double, 3>> rows;  // row (cm): sum point bound^2, sum extended^2, n
+  std::map<std::string, std::array<double, 3>> cases;  // the same per case (a protocol's test cases)
   for (const Frame& f : load(reader)) {
     if (f.beams_seeing < 3 || !std::isfinite(f.crlb_trace) || !f.obs.ranges) continue;
     RangeReadings readings;
@@ -286,11 +287,16 @@ TEST(AcousticQuickEval, DISABLED_ExtendedTargetBoundPerRow) {
       ++used;
     }
     if (used < 2 || !(std::abs(J.determinant()) > 1e-9 * J.trace() * J.trace())) continue;
-    auto& r = rows[static_cast<int>(std::lround(f.truth.y_m * 10))];
-    r[0] += f.crlb_trace;
-    r[1] += J.inverse().trace();
-    r[2] += 1;
+    for (auto* r : {&rows[static_cast<int>(std::lround(f.truth.y_m * 10))], &cases[f.obs.source]}) {
+      (*r)[0] += f.crlb_trace;
+      (*r)[1] += J.inverse().trace();
+      (*r)[2] += 1;
+    }
   }
+  std::printf("   %-12s %5s %10s %13s %6s\n", "case", "n", "point_m", "extended_m", "ratio");
+  for (const auto& [id, r] : cases)
+    std::printf("   %-12s %5.0f %10.4f %13.4f %6.2f\n", id.c_str(), r[2], std::sqrt(r[0] / r[2]), std::sqrt(r[1] / r[2]),
+                std::sqrt(r[1] / r[0]));
   std::printf("   %5s %5s %10s %13s %6s\n", "row_m", "n", "point_m", "extended_m", "ratio");
   for (const auto& [row, r] : rows)
     std::printf("   %5.1f %5.0f %10.4f %13.4f %6.2f\n", row / 10.0, r[2], std::sqrt(r[0] / r[2]), std::sqrt(r[1] / r[2]),

@@ -29,7 +29,8 @@ struct TemperatureSearch {
 
 /// The temperature on the log grid that maximizes sum log(P_T(truth) + floor) over `decisions`
 /// (the first of equals); `fallback` when there are fewer than min_decisions of them. Decisions
-/// whose true hypothesis has no finite cost take no part.
+/// whose true hypothesis has no finite cost take no part, nor do those with a single finite
+/// cost (one hypothesis, or the others not fitted), whose P(truth) is 1 at every temperature.
 double fit_softmax_temperature(const std::vector<ScoredDecision>& decisions, double fallback,
                                const TemperatureSearch& search = {});
 

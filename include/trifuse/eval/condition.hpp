@@ -1,10 +1,13 @@
 // Condition: a named slice of the test set that metrics are reported on (docs/benchmark.md):
 // all, near, far, a grid row (y070), visibility splits (beams>=3, in_view, out_of_view, wake,
-// no_wake), range cuts (y<=1.9), and their conjunctions joined by '&' (near&wake).
+// no_wake), range cuts (y<=1.9), the leader's action (dir=L, dir=S, dir=R, turned), and their
+// conjunctions joined by '&' (near&wake).
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "trifuse/core/direction.hpp"
 
 namespace trifuse::eval {
 
@@ -15,6 +18,7 @@ struct ConditionInput {
   int beams_seeing = 0;
   double in_view = 0.0;
   double wake_ratio = 0.0;  ///< NaN when the observation had no pressure window
+  Direction truth_direction = Direction::kStraight;  ///< the leader's action (L, S, R) in the truth
 };
 
 /// Thresholds the named visibility conditions use (EvalOptions).
@@ -39,7 +43,7 @@ class Condition {
  private:
   struct Term {
     enum Kind { kAll, kNear, kFar, kRow, kYLe, kYGe, kYLt, kYGt, kBeamsGe, kBeamsLe, kBeamsEq, kInViewGe,
-                kOutOfView, kWake, kNoWake } kind;
+                kOutOfView, kWake, kNoWake, kDirection, kTurned } kind;
     double value = 0.0;
   };
   static Term parse_term(const std::string& term, ConditionThresholds t);

@@ -27,7 +27,7 @@ struct Prediction {
   std::optional<double> crlb_m;       ///< range-only bound of this observation, when defined
 
   ConditionInput condition_input() const {
-    return {truth.x_m, truth.y_m, beams_seeing, in_view, wake_ratio};
+    return {truth.x_m, truth.y_m, beams_seeing, in_view, wake_ratio, truth.direction};
   }
 };
 
