@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "trifuse/core/build_info.hpp"
 #include "trifuse/core/error.hpp"
 #include "trifuse/core/sensor_rig.hpp"
 #include "trifuse/eval/builtin_estimators.hpp"
@@ -37,11 +38,26 @@ std::string problems_of(const std::function<void()>& f) {
   return "";
 }
 
+// A type the node names (its own, its members' or its member's) that this build's registry lacks.
+std::string absent_type(const YAML::Node& node) {
+  if (!node.IsMap()) return "";
+  if (node["type"] && !builtin_registry().contains(node["type"].as<std::string>())) return node["type"].as<std::string>();
+  for (const char* key : {"members", "member"}) {
+    const YAML::Node child = node[key];
+    if (child && child.IsSequence())
+      for (const auto& m : child)
+        if (auto t = absent_type(m); !t.empty()) return t;
+    if (child && child.IsMap())
+      if (auto t = absent_type(child); !t.empty()) return t;
+  }
+  return "";
+}
+
 TEST(ShippedExperiments, EachLoadsItsSimulatorConfigsAndBuildsEveryEstimator) {
   const auto files = shipped_experiments();
   ASSERT_GE(files.size(), 10u);
   const SensorRig rig = SensorRig::paper_default();
-  std::size_t estimators = 0;
+  std::size_t estimators = 0, skipped = 0;
   for (const auto& file : files) {
     ExperimentConfig cfg;
     const std::string load = problems_of([&] { cfg = ExperimentConfig::load(file); });
@@ -53,11 +69,18 @@ TEST(ShippedExperiments, EachLoadsItsSimulatorConfigsAndBuildsEveryEstimator) {
     }
     for (std::size_t i = 0; i < cfg.estimators.size(); ++i, ++estimators) {
       const std::string path = "estimators[" + std::to_string(i) + "]";
+      // A build without a layer (-DTRIFUSE_WITH_TORCH=OFF, -DTRIFUSE_BUILD_GEOMETRY=OFF) does not
+      // register its types; with every layer built, an unknown type is a typo and fails below.
+      if (!(build_info::kWithTorch && build_info::kWithGeometry) && !absent_type(cfg.estimators[i]).empty()) {
+        ++skipped;
+        continue;
+      }
       EXPECT_EQ(problems_of([&] { builtin_registry().create(cfg.estimators[i], rig, cfg.source, path); }), "")
           << file << ": " << path;
     }
   }
   EXPECT_GE(estimators, 50u) << "the ablation alone lists 36";
+  if (build_info::kWithTorch && build_info::kWithGeometry) EXPECT_EQ(skipped, 0u);
 }
 
 }  // namespace
