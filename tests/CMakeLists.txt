@@ -49,5 +49,6 @@ add_test(NAME install.consumer_builds_against_installed_package
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test
                  -DGENERATOR=${CMAKE_GENERATOR}
                  -DTRIFUSE_WITH_TORCH=${TRIFUSE_WITH_TORCH}
+                 -DTRIFUSE_BUILD_GEOMETRY=${TRIFUSE_BUILD_GEOMETRY}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install.consumer_builds_against_installed_package PROPERTIES LABELS install TIMEOUT 900)

@@ -14,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "data/test_dataset.hpp"
+#include "trifuse/core/build_info.hpp"
 
 namespace trifuse::data {
 namespace {
@@ -29,6 +30,7 @@ struct Entry {
   std::vector<std::string> expect;   ///< substrings of the command's output
   int line = 0;                      ///< of the entry in manifest.yaml
   bool needs_learned = false;        ///< `needs: learned`: the command needs the learned layer
+  bool needs_geometry = false;       ///< `needs: geometry`: ... or the geometry layer's estimators
 };
 
 #ifdef TRIFUSE_HAS_LEARNED
@@ -47,6 +49,7 @@ std::vector<Entry> manifest() {
     e.expect = n["expect"].as<std::vector<std::string>>();
     e.line = n.Mark().line + 1;
     e.needs_learned = n["needs"] && n["needs"].as<std::string>() == "learned";
+    e.needs_geometry = n["needs"] && n["needs"].as<std::string>() == "geometry";
     out.push_back(e);
   }
   return out;
@@ -95,7 +98,7 @@ TEST(BadInputs, TheFixtureItselfIsSound) {
 TEST(BadInputs, EveryInputGivesAClearErrorAndExitsNonZeroWithoutACrash) {
   ASSERT_TRUE(fs::exists(TRIFUSE_CLI_PATH)) << TRIFUSE_CLI_PATH;
   for (const auto& e : manifest()) {
-    if (e.needs_learned && !kHasLearned) continue;
+    if ((e.needs_learned && !kHasLearned) || (e.needs_geometry && !build_info::kWithGeometry)) continue;
     SCOPED_TRACE("manifest.yaml:" + std::to_string(e.line) + ": " + e.input);
     TempDir tmp;
     std::string input = kBad + "/" + e.input;

@@ -44,6 +44,7 @@ TEST(BenchCli, BadOverrideIsNamed) {
 }
 
 TEST(BenchCli, RunsAnExperimentAndWritesItsFiles) {
+  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
   testing::TempDir tmp;
   testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
                                              "}\nprotocols: [{type: paper}]\nestimators: [{type: acoustic_trilateration}]\n");
@@ -56,6 +57,7 @@ TEST(BenchCli, RunsAnExperimentAndWritesItsFiles) {
 }
 
 TEST(EstimateCli, PrintsEveryEstimateOfTheNamedCaseBesideTheTruth) {
+  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
   testing::TempDir tmp;
   testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
                                              "}\nprotocols: [{type: paper}, {type: unseen_locations}]\n"
@@ -75,6 +77,7 @@ TEST(EstimateCli, PrintsEveryEstimateOfTheNamedCaseBesideTheTruth) {
 }
 
 TEST(EstimateCli, AnUnknownEstimatorOrCaseIsNamed) {
+  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
   testing::TempDir tmp;
   testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
                                              "}\nprotocols: [{type: paper}]\nestimators: [{type: acoustic_trilateration}]\n");

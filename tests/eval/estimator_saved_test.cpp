@@ -41,6 +41,10 @@ std::vector<std::string> differences(Estimator& a, Estimator& b, const data::Dat
 class SavedEstimator : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SavedEstimator, LoadsBackAndAnswersAsTheFittedOneEvenWhenFittedAgain) {
+  // Without the geometry and learned layers a strategy's members are the tests' own estimator,
+  // which is not saved: there is nothing of the strategy to save either.
+  if (testing::strategy_types().count(GetParam()) && testing::registered_types().size() == testing::strategy_types().size())
+    GTEST_SKIP() << "built without an estimator layer that gives a strategy savable members";
   const data::DatasetReader reader(testing::small_dataset_dir());
   const SensorRig& rig = reader.header().rig;
   auto fitted = testing::make_registered(GetParam(), rig);
@@ -102,6 +106,7 @@ TEST(SavedEstimator, ASavedPipelineNamingItselfIsAConfigError) {
 // A saved file that this trifuse cannot read (here: an option it does not have) is reported with
 // the problem's file, line and key, and with who wrote it when its header says another trifuse did.
 TEST(SavedEstimator, ALoadErrorSaysWhichTrifuseWroteTheFile) {
+  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
   const testing::TempDir dir;
   const std::string body = "type: acoustic_trilateration\nname: acoustic\noption_from_the_future: 1\n";
   testing::write_text(dir.sub("other.yaml"),

@@ -40,6 +40,11 @@ endif()
 run("configure embed_estimator" ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/embed_estimator" -B "${WORK_DIR}/embed"
     -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
 run("build embed_estimator" ${CMAKE_COMMAND} --build "${WORK_DIR}/embed")
+if(DEFINED TRIFUSE_BUILD_GEOMETRY AND NOT TRIFUSE_BUILD_GEOMETRY)
+  # Its estimators (stereo, acoustic) are the geometry layer's, which this build leaves out.
+  message(STATUS "embed_estimator built; not run: the build has no geometry layer")
+  return()
+endif()
 file(WRITE "${WORK_DIR}/small.yaml" "seed: 5\nvariant: paper\ncases:\n  grid_x_m: [1.0]\n  grid_y_m: [0.9, 1.9]\n  directions: [S]\ntimeline:\n  frames_per_case: 4\n")
 run("simulate" "${prefix}/bin/trifuse" -q simulate "${WORK_DIR}/small.yaml" --out "${WORK_DIR}/data")
 run("run embed_estimator" "${WORK_DIR}/embed/embed_estimator" "${SOURCE_DIR}/examples/embed_estimator/estimator.yaml" "${WORK_DIR}/data")

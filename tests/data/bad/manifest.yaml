@@ -3,6 +3,8 @@
 # directory; a name with _ok_ is a sound file that an entry breaks: its --set, or a config that
 # uses it where it does not belong), and the substrings the error output must hold (the file, and the line or key).
 # tests/data/bad_inputs_test.cpp runs them all and also requires a non-zero exit without a crash.
+# `needs: learned` / `needs: geometry`: the entry names an estimator of that layer, and is skipped
+# in a build without it (-DTRIFUSE_WITH_TORCH=OFF, -DTRIFUSE_BUILD_GEOMETRY=OFF).
 
 # --- datasets: `trifuse dataset check` -------------------------------------------------------
 - input: datasets/acoustic_bad_header
@@ -193,15 +195,19 @@
   expect: ["--set threads=-1", "threads: must be >= 0"]
 - input: configs/bench_estimator_bad_option.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  needs: geometry
   expect: ["bench_estimator_bad_option.yaml:9:16:", "estimators[0].max_age_s", "got 'soon'"]
 - input: configs/bench_estimator_unknown_option.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  needs: geometry
   expect: ["bench_estimator_unknown_option.yaml:9:5:", "estimators[0].max_age_sec: unknown key", "did you mean 'max_age_s'?"]
 - input: configs/bench_members_same_name.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  needs: geometry
   expect: ["bench_members_same_name.yaml:11:9:", "estimators[0].members[1]", "member name 'acoustic_trilateration' is used by members[0] too"]
 - input: configs/bench_missing_sim_config.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  needs: geometry
   expect: ["bench_missing_sim_config.yaml", "datasets.quick.simulate", "no_such_sim.yaml"]
 - input: configs/bench_unknown_estimator.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
@@ -216,12 +222,14 @@
   expect: ["bench_saved_extra_key.yaml:8:", "estimators[0].loss: unknown key", "only `file` and `name`"]
 - input: configs/bench_saved_bad_calibration.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
+  needs: geometry
   expect: ["saved_bad_calibration.yaml:9:", "calibration.covariance_scale: must list 3 values"]
 - input: configs/saved_bad_calibration.yaml
   args: ["bench", "{input}", "--out", "{tmp}/out", "--cache", "{tmp}/cache", "--no-figures"]
   expect: ["saved_bad_calibration.yaml:3:", "an estimator config", "not an experiment", "{file: "]
 - input: configs/bench_saved_bad_calibration.yaml
   args: ["fit", "{input}", "--out", "{tmp}/fitted"]
+  needs: geometry
   expect: ["saved_bad_calibration.yaml:9:", "calibration.covariance_scale: must list 3 values"]
 
 # --- checkpoints: `trifuse info --checkpoint`, and a learned_net naming one (`needs: learned`:
