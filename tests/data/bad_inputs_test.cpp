@@ -29,15 +29,15 @@ struct Entry {
   std::vector<std::string> args;     ///< {input} stands for the input's path
   std::vector<std::string> expect;   ///< substrings of the command's output
   int line = 0;                      ///< of the entry in manifest.yaml
-  bool needs_learned = false;        ///< `needs: learned`: the command needs the learned layer
-  bool needs_geometry = false;       ///< `needs: geometry`: ... or the geometry layer's estimators
+  std::string needs;                 ///< `needs: learned` or `geometry`: the layer the command needs
 };
 
-#ifdef TRIFUSE_HAS_LEARNED
-constexpr bool kHasLearned = true;
-#else
-constexpr bool kHasLearned = false;
-#endif
+// False when the entry needs a layer this build leaves out.
+bool layer_built(const Entry& e) {
+  if (e.needs == "learned") return build_info::kWithTorch;
+  if (e.needs == "geometry") return build_info::kWithGeometry;
+  return true;
+}
 
 std::vector<Entry> manifest() {
   const YAML::Node root = YAML::LoadFile(kBad + "/manifest.yaml");
@@ -48,8 +48,7 @@ std::vector<Entry> manifest() {
     e.args = n["args"].as<std::vector<std::string>>();
     e.expect = n["expect"].as<std::vector<std::string>>();
     e.line = n.Mark().line + 1;
-    e.needs_learned = n["needs"] && n["needs"].as<std::string>() == "learned";
-    e.needs_geometry = n["needs"] && n["needs"].as<std::string>() == "geometry";
+    if (n["needs"]) e.needs = n["needs"].as<std::string>();
     out.push_back(e);
   }
   return out;
@@ -98,7 +97,7 @@ TEST(BadInputs, TheFixtureItselfIsSound) {
 TEST(BadInputs, EveryInputGivesAClearErrorAndExitsNonZeroWithoutACrash) {
   ASSERT_TRUE(fs::exists(TRIFUSE_CLI_PATH)) << TRIFUSE_CLI_PATH;
   for (const auto& e : manifest()) {
-    if ((e.needs_learned && !kHasLearned) || (e.needs_geometry && !build_info::kWithGeometry)) continue;
+    if (!layer_built(e)) continue;
     SCOPED_TRACE("manifest.yaml:" + std::to_string(e.line) + ": " + e.input);
     TempDir tmp;
     std::string input = kBad + "/" + e.input;

@@ -44,7 +44,7 @@ TEST(BenchCli, BadOverrideIsNamed) {
 }
 
 TEST(BenchCli, RunsAnExperimentAndWritesItsFiles) {
-  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
+  TRIFUSE_SKIP_WITHOUT_GEOMETRY();
   testing::TempDir tmp;
   testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
                                              "}\nprotocols: [{type: paper}]\nestimators: [{type: acoustic_trilateration}]\n");
@@ -57,7 +57,7 @@ TEST(BenchCli, RunsAnExperimentAndWritesItsFiles) {
 }
 
 TEST(EstimateCli, PrintsEveryEstimateOfTheNamedCaseBesideTheTruth) {
-  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
+  TRIFUSE_SKIP_WITHOUT_GEOMETRY();
   testing::TempDir tmp;
   testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
                                              "}\nprotocols: [{type: paper}, {type: unseen_locations}]\n"
@@ -77,7 +77,7 @@ TEST(EstimateCli, PrintsEveryEstimateOfTheNamedCaseBesideTheTruth) {
 }
 
 TEST(EstimateCli, AnUnknownEstimatorOrCaseIsNamed) {
-  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
+  TRIFUSE_SKIP_WITHOUT_GEOMETRY();
   testing::TempDir tmp;
   testing::write_text(tmp.sub("e.yaml"), "name: e\ndatasets:\n  d: {dir: " + testing::small_dataset_dir() +
                                              "}\nprotocols: [{type: paper}]\nestimators: [{type: acoustic_trilateration}]\n");

@@ -57,7 +57,6 @@ TEST(Condition, TheLeadersAction) {
     EXPECT_EQ(turned.matches(in), d != Direction::kStraight) << to_code(d);
     EXPECT_EQ(near_left.matches(in), d == Direction::kLeft) << to_code(d);
   }
-  in.truth_direction = Direction::kLeft;
   EXPECT_FALSE(near_left.matches({1.0, 1.9, 3, 0.0, 0.0, Direction::kLeft}));
   EXPECT_NE(Condition::check("dir=X").find("dir=X"), std::string::npos);
   EXPECT_NE(Condition::check("dir=").find("dir=L, dir=S or dir=R"), std::string::npos);

@@ -106,7 +106,7 @@ TEST(SavedEstimator, ASavedPipelineNamingItselfIsAConfigError) {
 // A saved file that this trifuse cannot read (here: an option it does not have) is reported with
 // the problem's file, line and key, and with who wrote it when its header says another trifuse did.
 TEST(SavedEstimator, ALoadErrorSaysWhichTrifuseWroteTheFile) {
-  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
+  TRIFUSE_SKIP_WITHOUT_GEOMETRY();
   const testing::TempDir dir;
   const std::string body = "type: acoustic_trilateration\nname: acoustic\noption_from_the_future: 1\n";
   testing::write_text(dir.sub("other.yaml"),

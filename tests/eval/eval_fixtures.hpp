@@ -19,6 +19,12 @@
 #include "trifuse/eval/simulated_dataset.hpp"
 #include "trifuse/sim/simulator.hpp"
 
+/// Skips a test that runs the geometry layer's estimators in a build without that layer
+/// (-DTRIFUSE_BUILD_GEOMETRY=OFF); in a full build it does nothing.
+#define TRIFUSE_SKIP_WITHOUT_GEOMETRY()                                            \
+  if (!::trifuse::eval::builtin_registry().contains("acoustic_trilateration")) \
+  GTEST_SKIP() << "built without the geometry layer"
+
 namespace trifuse::eval::testing {
 
 namespace fs = std::filesystem;

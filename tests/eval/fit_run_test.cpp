@@ -26,7 +26,7 @@ ExperimentConfig experiment(const testing::TempDir& tmp, const std::string& esti
 }
 
 TEST(FitRun, SavesAnEstimatorThatBenchRunsAsTheFittedOne) {
-  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
+  TRIFUSE_SKIP_WITHOUT_GEOMETRY();
   const testing::TempDir tmp;
   const ExperimentConfig cfg = experiment(tmp, "  - {type: acoustic_trilateration, name: rangers}\n");
   FitRequest req;
@@ -63,7 +63,7 @@ TEST(FitRun, SavesAnEstimatorThatBenchRunsAsTheFittedOne) {
 }
 
 TEST(FitRun, ADeploymentFitTakesEveryFrameAndIsCheckedOnThem) {
-  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
+  TRIFUSE_SKIP_WITHOUT_GEOMETRY();
   const testing::TempDir tmp;
   FitRequest req;
   req.out_dir = tmp.sub("fitted");
@@ -94,7 +94,7 @@ TEST(FitRun, AnEstimatorThatCannotBeSavedIsAConfigErrorAndTheOutputIsKept) {
 }
 
 TEST(FitRun, TwoSavedEstimatorsOfOneNameAreAConfigError) {
-  if (!builtin_registry().contains("acoustic_trilateration")) GTEST_SKIP() << "built without the geometry layer";
+  TRIFUSE_SKIP_WITHOUT_GEOMETRY();
   const testing::TempDir tmp;
   FitRequest req;
   req.out_dir = tmp.sub("fitted");
